@@ -1,4 +1,4 @@
-// workcell design CELL.toml [--json] [--spacing MM] [--sweep --out DIR]
+// workcell design CELL.toml [--json] [--spacing MM] [--sweep --out DIR]; a scenario is a cell file too.
 #include <fmt/core.h>
 
 #include <cstdio>
@@ -54,7 +54,7 @@ void register_design_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "design", "Design a cell (appendix J): intercept and productive time, idle time, the optimal camera-robot "
                 "distance D* and the verdict; exit status 3 when the cell has no solution");
-  cmd->add_option("cell", opts->cell, "Cell file (TOML, docs/design.md)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("cell", opts->cell, "Cell file or scenario (TOML, docs/design.md)")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", opts->json, "Print JSON instead of text");
   cmd->add_option("--spacing", opts->spacing_mm, "Rate a stream of parts this far apart on the belt (mm)")
       ->check(CLI::PositiveNumber);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -60,9 +61,17 @@ std::string join_issues(const std::vector<Issue>& issues) {
   }
   return out;
 }
+
+// Readers record issues section by section; a user reads the file top to bottom.
+const std::vector<Issue>& sort_by_line(std::vector<Issue>& issues) {
+  std::ranges::stable_sort(issues, {}, &Issue::line);
+  return issues;
+}
 }  // namespace
 
-Error::Error(std::vector<Issue> issues) : std::runtime_error(join_issues(issues)), issues_(std::move(issues)) {}
+// The base is initialised first, so issues_ takes the sorted list.
+Error::Error(std::vector<Issue> issues)
+    : std::runtime_error(join_issues(sort_by_line(issues))), issues_(std::move(issues)) {}
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
@@ -212,6 +221,11 @@ int Table::line_of(std::string_view key) const {
   const auto& v = doc_->state_->views[index_];
   if (const auto* n = v.table->get(key)) return static_cast<int>(n->source().begin.line);
   return v.line;
+}
+
+void Table::ignore(std::initializer_list<std::string_view> keys) {
+  auto& visited = doc_->state_->visited[doc_->state_->views[index_].table];
+  for (const auto key : keys) visited.emplace(key);
 }
 
 void Table::fail(std::string_view key, std::string message) {

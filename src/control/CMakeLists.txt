@@ -1,2 +1,3 @@
-workcell_module(control SOURCES command_streamer.cpp cycle_task.cpp feedback_task.cpp
-  DEPENDS workcell_planning workcell_plant workcell_feedback workcell_robot fmt::fmt)
+workcell_module(control
+  SOURCES reason.cpp command_streamer.cpp vision_task.cpp cycle_task.cpp feedback_task.cpp controller.cpp
+  DEPENDS workcell_planning workcell_plant workcell_feedback workcell_robot workcell_config fmt::fmt)

@@ -1,7 +1,6 @@
 #include "workcell/control/command_streamer.hpp"
 
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 
 namespace workcell::control {
@@ -17,7 +16,7 @@ Vec3 CommandStreamer::commanded() const {
 CommandStreamer::Result CommandStreamer::send(const Vec3& increment) {
   Result out;
   if (!all_finite(increment)) {
-    out.problem = "non-finite increment from the path task: not sent, the robot holds";
+    out.problem = Reason{Reason::Code::command_not_finite};
     port_.alter({0, 0, 0});
     return out;
   }
@@ -35,15 +34,16 @@ CommandStreamer::Result CommandStreamer::send(const Vec3& increment) {
   }
   constexpr double max_count = std::numeric_limits<std::int32_t>::max();
   if (delta.cwiseAbs().maxCoeff() > max_count) {
-    out.problem = "increment does not fit the port's counters: not sent";
+    out.problem = Reason{Reason::Code::command_overflow};
     port_.alter({0, 0, 0});
     return out;
   }
   const plant::AlterCounts counts{static_cast<std::int32_t>(delta[0]), static_cast<std::int32_t>(delta[1]),
                                   static_cast<std::int32_t>(delta[2])};
   const auto reply = port_.alter(counts);
-  if (!reply.accepted) {
-    out.problem = fmt::format("robot refused the increment: {}", reply.reason);
+  if (!reply.accepted()) {
+    out.problem = Reason{Reason::Code::robot_refused_increment};
+    out.problem->alter = reply;
     return out;
   }
   for (int i = 0; i < 3; ++i) sent_[i] += counts[i];

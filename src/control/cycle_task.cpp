@@ -1,7 +1,5 @@
 #include "workcell/control/cycle_task.hpp"
 
-#include <fmt/format.h>
-
 namespace workcell::control {
 
 const char* to_string(CyclePhase phase) {
@@ -38,13 +36,20 @@ Vec3 CycleTask::rest_position() const {
   return config_.scheme == ControlScheme::wait_at_limit ? config_.waiting_position : config_.home;
 }
 
-double CycleTask::measure_belt_speed(std::int64_t counts) {
-  counts_history_.push_back(counts);
-  while (counts_history_.size() > static_cast<std::size_t>(config_.speed_window) + 1) counts_history_.pop_front();
-  if (counts_history_.size() < 2) return 0.0;
-  const auto samples = static_cast<double>(counts_history_.size() - 1);
-  return static_cast<double>(counts_history_.back() - counts_history_.front()) * belt_.resolution() /
-         (samples * timing_.sample_period);
+double CycleTask::measure_belt_speed(std::int64_t counts, double now) {
+  const std::size_t capacity = static_cast<std::size_t>(config_.speed_window) + 1;
+  if (history_size_ < capacity) {
+    history_[(history_start_ + history_size_++) % capacity] = {counts, now};
+  } else {
+    history_[history_start_] = {counts, now};
+    history_start_ = (history_start_ + 1) % capacity;
+  }
+  if (history_size_ < 2) return 0.0;
+  const Reading& oldest = history_[history_start_];
+  const Reading& newest = history_[(history_start_ + history_size_ - 1) % capacity];
+  const double elapsed = newest.time - oldest.time;
+  if (!(elapsed > 0.0)) return 0.0;
+  return static_cast<double>(newest.counts - oldest.counts) * belt_.resolution() / elapsed;
 }
 
 void CycleTask::finish_with(CyclePhase phase, double now) {
@@ -59,11 +64,13 @@ Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
   planning::PathInput in{k_, part, belt_speed, streamer_.desired()};
   auto step = model_->step(in);
   if (step.refusal) {
+    Reason why{Reason::Code::path};
+    why.path = *step.refusal;
     if (!events_.track_start_time) {
-      events_.refusal = *step.refusal;
+      events_.refusal = why;
       phase_ = CyclePhase::refused;
     } else {
-      events_.abort_reason = *step.refusal;
+      events_.abort_reason = why;
       finish_with(CyclePhase::ret, now);
     }
     return Vec3::Zero();
@@ -73,9 +80,8 @@ Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
     const double x_meet = part.x() + belt_speed * (timing_.preparatory_delay + step.predicted_intercept_time);
     const auto& env = config_.envelope;
     if (x_meet > env.downstream_limit) {
-      events_.refusal = fmt::format(
-          "the interception point x = {:.1f} mm lies beyond the downstream limit of the envelope ({:.1f} mm)",
-          x_meet * 1e3, env.downstream_limit * 1e3);
+      events_.refusal = Reason{Reason::Code::beyond_downstream_limit};
+      events_.refusal->values = {x_meet, env.downstream_limit};
       phase_ = CyclePhase::refused;
       return Vec3::Zero();
     }
@@ -95,7 +101,7 @@ Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
   if (step.phase == planning::Phase::synchronise && feedback_) {
     // (5.8): r'[k] = r[k] + u[k]. The synchronisation law closes on the accumulated command, which
     // holds the earlier corrections, so u acts as a position offset (docs/feedback.md).
-    if (const auto& f = feedback_->latest(); f && f->value.active) step.increment.x() += f->value.output;
+    if (const auto f = feedback_->latest(); f && f->value.active) step.increment.x() += f->value.output;
   }
   if (step.interception_completed) {
     events_.interception_command_time = now;
@@ -110,17 +116,20 @@ Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
   return step.increment;
 }
 
-void CycleTask::step(double now) {
+void CycleTask::step(const Release& release) {
+  const double now = release.actual;
+  k_ = release.index;
   const std::int64_t counts = belt_.counts();
-  const double belt_speed = measure_belt_speed(counts);
+  const double belt_speed = measure_belt_speed(counts, now);
 
-  if (const auto* r = vision_.fresh()) {
+  if (const auto r = vision_.fresh()) {
     const auto& rep = r->value;
     if (!events_.detect_time) events_.detect_time = rep.detect_time;
     if (phase_ == CyclePhase::idle) phase_ = CyclePhase::acquire;
     if (rep.stage == VisionReport::Stage::acquired && phase_ == CyclePhase::acquire) phase_ = CyclePhase::analyse;
     if (rep.stage == VisionReport::Stage::refused && phase_ <= CyclePhase::analyse) {
-      events_.refusal = "vision: " + rep.refusal;
+      events_.refusal = Reason{Reason::Code::vision};
+      events_.refusal->vision = rep.refusal;
       phase_ = CyclePhase::refused;
     }
     if (rep.stage == VisionReport::Stage::analysed && rep.observation && phase_ <= CyclePhase::analyse) {
@@ -160,10 +169,9 @@ void CycleTask::step(double now) {
 
   const auto result = streamer_.send(increment);
   if (result.problem && !events_.fault) events_.fault = *result.problem;
-  if (const auto f = robot_.fault(); f && !events_.fault) events_.fault = "robot: " + *f;
+  if (robot_.faulted() && !events_.fault) events_.fault = Reason{Reason::Code::robot_fault};
   events_.clipped_samples = streamer_.clipped_samples();
   status_.publish(CycleStatus{phase_, streamer_.desired(), part, belt_speed}, now);
-  ++k_;
 }
 
 }  // namespace workcell::control

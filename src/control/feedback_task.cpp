@@ -6,12 +6,12 @@
 namespace workcell::control {
 
 FeedbackTask::FeedbackTask(const FeedbackConfig& config, const robot::RobotModel& counters,
-                           const robot::Joints& counter_start, const robot::RobotModel& kinematics,
-                           const plant::JointEncoderBoard& board, const Channel<CycleStatus>& cycle)
+                           const robot::RobotModel& kinematics, const plant::JointEncoderBoard& board,
+                           const Channel<CycleStatus>& cycle)
     : config_(config),
       counter_model_(counters),
       kinematics_(kinematics),
-      counter_start_(counter_start),
+      counter_start_(robot::Joints(board.preset_angles().data())),
       board_(board),
       cycle_(cycle),
       reader_(counters.encoders ? *counters.encoders
@@ -25,16 +25,13 @@ Vec3 FeedbackTask::measure() {
   return kinematics_.forward(counter_model_.joint_coordinates(theta)).position;
 }
 
-void FeedbackTask::step(double now) {
-  // Deliver what is ready (measurements are delivered in order).
-  while (!in_flight_.empty() && in_flight_.front().measured_at + config_.delay <= now + 1e-12) {
-    output_.publish(in_flight_.front(), now);
-    in_flight_.pop_front();
-  }
+void FeedbackTask::step(const Release& release) {
+  const double now = release.actual;
+  if (pending_) output_.publish(*pending_, now);
   FeedbackSample s;
   s.measured_at = now;
   s.actual = measure();  // read every sample so the counters are never more than 32768 counts apart
-  const auto& status = cycle_.latest();
+  const auto status = cycle_.latest();
   const bool synchronising = status && status->value.phase == CyclePhase::synchronise && status->value.part;
   if (!synchronising) synchronising_since_.reset();
   if (synchronising && !synchronising_since_) synchronising_since_ = now;
@@ -49,7 +46,7 @@ void FeedbackTask::step(double now) {
     s.output = offset_;
   }
   was_active_ = s.active;
-  in_flight_.push_back(s);
+  pending_ = s;
 }
 
 }  // namespace workcell::control

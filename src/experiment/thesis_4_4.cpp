@@ -14,6 +14,7 @@
 #include "workcell/config/reader.hpp"
 #include "workcell/geometry/units.hpp"
 #include "workcell/planning/ellipse.hpp"
+#include "workcell/planning/registry.hpp"
 #include "workcell/robot/differentiation.hpp"
 #include "workcell/sim/scenario.hpp"
 
@@ -69,55 +70,51 @@ std::string label(const RunSpec& r) {
 class Runs {
  public:
   explicit Runs(std::filesystem::path cell)
-      : cell_(std::move(cell)), base_(sim::load_scenario(cell_)), ideal_(ideal_plant(cell_, base_)) {}
+      : cell_(std::move(cell)), base_(sim::load_scenario(cell_)) {}
   const sim::Scenario& base() const { return base_; }
   const sim::RunResult& operator()(const RunSpec& r) {
     auto it = done_.find(r);
-    if (it == done_.end()) it = done_.emplace(r, sim::simulate(sim::load_scenario(cell_, overrides(r)))).first;
+    if (it == done_.end()) it = done_.emplace(r, sim::simulate(scenario(r))).first;
     return it->second;
   }
 
  private:
-  std::vector<std::string> overrides(const RunSpec& r) const {
-    std::vector<std::string> o = {fmt::format("conveyor.speed_mm_s={:g}", r.belt_speed),
-                                  fmt::format("path.robot_speed_mm_s={:g}", r.robot_speed)};
-    if (r.reduced_torque) {
-      o.insert(o.end(), {"path.model=reduced-torque", fmt::format("path.lead_mm={:g}", r.lead),
-                         std::string("path.solver=") + (r.linearised ? "linearised" : "exact"),
-                         fmt::format("path.segments={}", r.segments)});
-    } else {
-      o.emplace_back("path.model=minimum-time");
-    }
-    if (r.ideal_plant) o.insert(o.end(), ideal_.begin(), ideal_.end());
+  sim::Scenario scenario(const RunSpec& r) const {
+    sim::Scenario s = base_;
+    s.plant.conveyor.nominal_speed = r.belt_speed * mm;
+    auto& path = s.controller.path;
+    path.settings.robot_speed = r.robot_speed * mm;
+    path.model = planning::find_path_model(r.reduced_torque ? "reduced-torque" : "minimum-time");
+    if (r.reduced_torque)
+      path.settings = {r.robot_speed * mm, r.lead * mm,
+                       r.linearised ? planning::EllipseSolver::linearised : planning::EllipseSolver::exact, r.segments};
+    if (r.ideal_plant) make_ideal(s);
     if (r.home_y_shift != 0) {
-      const Vec3 h = base_.home / mm;
-      o.push_back(fmt::format("robot.home_mm=[{:.6f}, {:.6f}, {:.6f}]", h.x(), h.y() + r.home_y_shift, h.z()));
+      auto& cycle = s.controller.cycle;
+      const bool waits_at_home = cycle.waiting_position == cycle.home;
+      cycle.home.y() += r.home_y_shift * mm;
+      if (waits_at_home) cycle.waiting_position = cycle.home;
     }
-    if (r.payload > 0) o.push_back(fmt::format("robot.payload_kg={:g}", r.payload));
-    return o;
+    s.plant.arm.payload = r.payload;
+    return s;
   }
 
   // The plant exactly as the controller assumes it: a point that follows the setpoints, no
-  // quantisation, the controller's τd, and every error term the cell file sets at zero (their
-  // defaults are zero).
-  static std::vector<std::string> ideal_plant(const std::filesystem::path& cell, const sim::Scenario& base) {
-    std::vector<std::string> o = {
-        "robot.arm=cartesian-point", "motion_controller.alter_quantum_mm=0.000001", "belt_encoder.resolution_mm=0.0001",
-        fmt::format("motion_controller.preparatory_delay_ms={:.6f}", units::to_ms(base.controller.preparatory_delay))};
-    static const std::pair<const char*, const char*> errors[] = {{"conveyor", "regulation_error_pct"},
-                                                                 {"conveyor", "ripple_amplitude_mm_s"},
-                                                                 {"belt_encoder", "scale_error_pct"},
-                                                                 {"motion_controller", "scale_error_pct"}};
-    auto doc = config::Document::from_file(cell);
-    auto root = doc.root();
-    for (const auto& [table, key] : errors)
-      if (auto t = root.optional_table(table); t && t->has(key)) o.push_back(fmt::format("{}.{}=0", table, key));
-    return o;
+  // quantisation, the controller's τd, and no error terms.
+  static void make_ideal(sim::Scenario& s) {
+    auto& p = s.plant;
+    p.arm.kind = plant::ArmKind::cartesian_point;
+    p.motion_controller.quantum = 0.000001 * mm;
+    p.encoder_resolution = 0.0001 * mm;
+    p.motion_controller.preparatory_delay = s.controller.timing.preparatory_delay;
+    p.conveyor.regulation_error = 0.0;
+    p.conveyor.ripple_amplitude = 0.0;
+    p.encoder_scale_error = 0.0;
+    p.motion_controller.scale_error = 0.0;
   }
 
   std::filesystem::path cell_;
   sim::Scenario base_;
-  std::vector<std::string> ideal_;
   std::map<RunSpec, sim::RunResult> done_;
 };
 
@@ -169,13 +166,14 @@ report::Series joint_velocity(const sim::RunResult& run, int joint) {
     q.push_back(row.values[c]);
     t.push_back(row.time);
   }
-  return {fmt::format("joint {}", joint), t, robot::derivative(q, run.scenario.controller.sample_period), "lines"};
+  return {fmt::format("joint {}", joint), t, robot::derivative(q, run.scenario.controller.timing.sample_period), "lines"};
 }
 
 std::vector<report::Marker> envelope_markers(const sim::Scenario& s) {
-  return {{s.envelope.upstream_limit / mm, "upstream limit"},
-          {s.envelope.downstream_limit / mm, "downstream limit"},
-          {s.camera.station_x / mm, "camera station"}};
+  const auto& e = s.controller.cycle.envelope;
+  return {{e.upstream_limit / mm, "upstream limit"},
+          {e.downstream_limit / mm, "downstream limit"},
+          {s.plant.camera.station_x / mm, "camera station"}};
 }
 
 // ---- the thesis's numbers ----
@@ -302,7 +300,7 @@ Table table_4_2(Runs& runs) {
       const auto* th = thesis_row(thesis_4_2, spec);
       const double b_x = run.summary.interception_point ? run.summary.interception_point->x() / mm : nan;
       // The effector travels d_t from B′ to C, where synchronisation starts: C = limit − d_p.
-      const double d_t = run.scenario.envelope.downstream_limit / mm - productive_mm(run) - b_x;
+      const double d_t = run.scenario.controller.cycle.envelope.downstream_limit / mm - productive_mm(run) - b_x;
       t.rows.push_back({th ? text(th->graph) : empty(), number(v, 0), model_cell(spec), lead_cell(spec),
                         thesis_value(th, &ThesisRow::value, 0), number(productive_mm(run), 1), number(b_x, 1),
                         spec.reduced_torque ? number(d_t, 1) : empty(),
@@ -636,12 +634,13 @@ report::Figure figure_4_23_x_vo(Runs& runs, const std::vector<GridPoint>& points
 }
 
 std::vector<std::string> notes(const sim::Scenario& s) {
-  const auto& e = s.envelope;
+  const auto& e = s.controller.cycle.envelope;
   return {
       fmt::format("Cell: {} ({}): home x = {:.0f} mm, camera station x = {:.0f} mm, envelope {:.0f} to {:.0f} mm; "
                   "arm \"{}\"; V_r = {:g} mm/s unless stated.",
-                  s.name, s.source, s.home.x() / mm, s.camera.station_x / mm, e.upstream_limit / mm,
-                  e.downstream_limit / mm, s.arm, thesis_robot_speed),
+                  s.name, s.source, s.controller.cycle.home.x() / mm, s.plant.camera.station_x / mm,
+                  e.upstream_limit / mm, e.downstream_limit / mm, plant::to_string(s.plant.arm.kind),
+                  thesis_robot_speed),
       "MT: the minimum-time model (4.3.1). RT: the reduced-torque model (4.3.2) with the exact solver of (4.29) "
       "unless marked linearised (the thesis's method, 3 segments).",
       "Thesis values are the thesis's own, printed beside the simulated ones; every other number is computed by "
@@ -662,12 +661,13 @@ planning::EllipseProblem first_interception_problem(const sim::RunResult& run) {
   const double v = at("measured_speed_mm_s");
   // The command starts from home (scheme 1); C1 as in ReducedTorqueModel: the part's x predicted
   // τd ahead, plus s, relative to A.
-  return {at("workpiece_x_mm") + v * s.model_timing().preparatory_delay + s.path.lead - s.home.x(),
-          at("workpiece_y_mm") - s.home.y(),
-          at("workpiece_z_mm") - s.home.z(),
+  const auto& c = s.controller;
+  return {at("workpiece_x_mm") + v * c.model_timing().preparatory_delay + c.path.settings.lead - c.cycle.home.x(),
+          at("workpiece_y_mm") - c.cycle.home.y(),
+          at("workpiece_z_mm") - c.cycle.home.z(),
           half_pi,
           v,
-          s.path.robot_speed};
+          c.path.settings.robot_speed};
 }
 
 Experiment run_thesis_4_4(const Thesis44Options& options) {
@@ -685,7 +685,7 @@ Experiment run_thesis_4_4(const Thesis44Options& options) {
 
   const auto& timed = runs(rt(100, study_lead));
   e.measured = {segment_budget_table(measure_segment_budget(first_interception_problem(timed),
-                                                            timed.scenario.controller.sample_period, options.timing))};
+                                                            timed.scenario.controller.timing.sample_period, options.timing))};
 
   e.figures.push_back(figure_4_9());
   for (const auto& [fig, v] : std::vector<std::pair<std::string, double>>{{"4.14", 100}, {"4.15", 150}}) {

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
+#include "workcell/planning/registry.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 #include "workcell/tuning/tuning.hpp"
@@ -18,7 +20,7 @@ struct Case {
   std::string name;   // as the table and the figures show it
   std::string figure; // the thesis's figure
   std::string thesis; // what the thesis reports
-  std::vector<std::string> overrides;
+  std::function<void(sim::Scenario&)> change;  // from the cell as it is
 };
 
 // The true x error over synchronisation, from its start.
@@ -57,9 +59,8 @@ std::string gains_text(const feedback::PidGains& g) {
                      g.td);
 }
 
-std::vector<std::string> gain_overrides(const feedback::PidGains& g) {
-  return {fmt::format("feedback.kc={}", g.kc), fmt::format("feedback.ti_s={}", std::isfinite(g.ti) ? g.ti : 1e12),
-          fmt::format("feedback.td_s={}", g.td)};
+std::function<void(sim::Scenario&)> with_gains(const feedback::PidGains& g) {
+  return [g](sim::Scenario& s) { s.controller.feedback->gains = g; };
 }
 
 }  // namespace
@@ -88,29 +89,32 @@ Experiment run_thesis_5(const Thesis5Options& options) {
               "RT: the reduced-torque model with s = 10 mm; every other case the minimum-time model."};
 
   for (double vc : options.belt_speeds) {
-    const std::string speed = fmt::format("conveyor.speed_mm_s={}", vc);
-    const auto base = sim::load_scenario(cell, {speed});
+    auto base = sim::load_scenario(cell);
+    base.plant.conveyor.nominal_speed = vc * 1e-3;
     const auto zn = tuning::tune_continuous_cycle(base);
     tuning_table.rows.push_back({number(vc, 0), number(1.25, 2), number(zn.ku, 3), number(0.4, 2), number(zn.pu, 3),
                                  text(gains_text(zn.pi)), text(gains_text(zn.pid))});
-    std::vector<Case> cases = {
-        {"no feedback", "5.1", "the error accumulates", {"feedback.enabled=false"}},
-        {"P, Kc = 0.5", "5.3a", "grows to 5.5 mm at 15 s", gain_overrides({0.5, INFINITY, 0.0})},
-        {"P, Kc = 1.0", "5.3b", "at most 3.5 mm", gain_overrides({1.0, INFINITY, 0.0})},
-        {"P, Kc = 1.25", "5.3c", "oscillates, growing, period 0.4 s", gain_overrides({1.25, INFINITY, 0.0})},
-        {"PI, Ziegler–Nichols", "5.4", "±1.0 mm around +0.5 mm, settles in 1.5 s", gain_overrides(zn.pi)},
-        {"PID, Ziegler–Nichols", "5.5", "offset about 0, settles in 0.75 s, more ripple", gain_overrides(zn.pid)},
-        {"PI, Kc = 0.6, Ti = 0.4 s", "5.6", "±0.5 mm around 0.2 mm", gain_overrides({0.6, 0.4, 0.0})},
-        {"PI, Kc = 0.6, Ti = 0.4 s, RT", "5.7", "10 mm offset down to 1 mm within 6 s", gain_overrides({0.6, 0.4, 0.0})},
+    const auto reduced_torque = [](sim::Scenario& s) {
+      s.controller.feedback->gains = {0.6, 0.4, 0.0};
+      s.controller.path.model = planning::find_path_model("reduced-torque");
+      s.controller.path.settings.lead = 10e-3;
     };
-    cases.back().overrides.push_back("path.model=reduced-torque");
-    cases.back().overrides.push_back("path.lead_mm=10");
+    const std::vector<Case> cases = {
+        {"no feedback", "5.1", "the error accumulates", [](sim::Scenario& s) { s.controller.feedback.reset(); }},
+        {"P, Kc = 0.5", "5.3a", "grows to 5.5 mm at 15 s", with_gains({0.5, INFINITY, 0.0})},
+        {"P, Kc = 1.0", "5.3b", "at most 3.5 mm", with_gains({1.0, INFINITY, 0.0})},
+        {"P, Kc = 1.25", "5.3c", "oscillates, growing, period 0.4 s", with_gains({1.25, INFINITY, 0.0})},
+        {"PI, Ziegler–Nichols", "5.4", "±1.0 mm around +0.5 mm, settles in 1.5 s", with_gains(zn.pi)},
+        {"PID, Ziegler–Nichols", "5.5", "offset about 0, settles in 0.75 s, more ripple", with_gains(zn.pid)},
+        {"PI, Kc = 0.6, Ti = 0.4 s", "5.6", "±0.5 mm around 0.2 mm", with_gains({0.6, 0.4, 0.0})},
+        {"PI, Kc = 0.6, Ti = 0.4 s, RT", "5.7", "10 mm offset down to 1 mm within 6 s", reduced_torque},
+    };
 
     std::vector<report::Series> series;
     for (const auto& c : cases) {
-      auto o = c.overrides;
-      o.push_back(speed);
-      const auto run = sim::simulate(sim::load_scenario(cell, o));
+      auto scenario = base;
+      c.change(scenario);
+      const auto run = sim::simulate(scenario);
       const auto r = response_of(run);
       table.rows.push_back({text(c.name), text(c.figure), number(vc, 0), text(c.thesis), number(r.offset, 2),
                             number(r.ripple, 2), number(r.max, 2), number(r.settling, 2)});

@@ -1,7 +1,6 @@
 #include "workcell/planning/minimum_time.hpp"
 
 #include <cmath>
-#include <fmt/format.h>
 
 namespace workcell::planning {
 
@@ -23,18 +22,12 @@ InterceptSolution solve_intercept(const Vec3& c, double belt_speed, double robot
   const double r = out.speed_ratio;
   out.g = std::isfinite(f) && std::isfinite(r) ? 1.0 + (r * r - 1.0) * f : (a >= 0.0 ? 1.0 : -1.0);
   if (disc < 0.0) {
-    out.reason = fmt::format(
-        "no real interception time: the robot ({:.1f} mm/s) is slower than the belt ({:.1f} mm/s), "
-        "V_r/v_c = {:.3f} < 1 and g = 1 + (r²−1)·f = {:.3f} < 0 (appendix D, f = {:.3f})",
-        vr * 1e3, vc * 1e3, r, out.g, f);
+    out.refusal = Refusal{Refusal::Code::robot_slower_than_belt, {vr, vc, r, out.g, f}};
     return out;
   }
   const double denom = std::sqrt(disc) - c1 * vc;
   if (!(denom > 0.0)) {
-    out.reason = fmt::format(
-        "no positive interception time: the part is already {:.1f} mm downstream of the robot's command "
-        "and the robot ({:.1f} mm/s) cannot catch up with the belt ({:.1f} mm/s)",
-        c1 * 1e3, vr * 1e3, vc * 1e3);
+    out.refusal = Refusal{Refusal::Code::cannot_catch_up, {c1, vr, vc}};
     return out;
   }
   out.time = cc / denom;
@@ -62,7 +55,7 @@ PathStep MinimumTimeModel::step(const PathInput& in) {
   const auto sol = solve_intercept(c, in.belt_speed, config_.robot_speed);
   out.phase = Phase::intercept;
   if (!sol.time) {
-    out.refusal = sol.reason;
+    out.refusal = sol.refusal;
     return out;
   }
   out.predicted_intercept_time = *sol.time;

@@ -44,10 +44,7 @@ EllipseSolution solve_virtual_interception_exact(const EllipseProblem& p) {
     if (hi - p.c1 > 1e3) break;
   }
   if (f_hi > 0.0)
-    return {std::nullopt,
-            fmt::format("no elliptical interception: the robot ({:.1f} mm/s) cannot cover the arc before the part "
-                        "({:.1f} mm/s) passes (4.29 has no root)",
-                        p.robot_speed * 1e3, p.belt_speed * 1e3)};
+    return {std::nullopt, Refusal{Refusal::Code::no_elliptical_interception, {p.robot_speed, p.belt_speed}}};
   int side = 0;
   for (int i = 0; i < 200; ++i) {
     const double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
@@ -101,8 +98,7 @@ EllipseSolution solve_virtual_interception_linearised(const EllipseProblem& p, c
     }
   }
   if (!best)
-    return {std::nullopt, "no root of the linearised interception equation (4.37) with a horizontal reach larger "
-                          "than the descent (the thesis's form of E needs a > b)"};
+    return {std::nullopt, Refusal{Refusal::Code::no_linearised_root, {}}};
   return {best, {}};
 }
 
@@ -142,7 +138,7 @@ PathStep ReducedTorqueModel::intercept(const PathInput& in) {
       first_ = SolverComparison{*exact.x_vo, lin.x_vo.value_or(std::numeric_limits<double>::quiet_NaN())};
   }
   if (!sol.x_vo) {
-    out.refusal = sol.reason;
+    out.refusal = sol.refusal;
     return out;
   }
   // The solver gives the meeting at speed V_r; the robot can only arrive at a sample instant. Aim at

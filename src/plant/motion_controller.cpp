@@ -1,7 +1,6 @@
 #include "workcell/plant/motion_controller.hpp"
 
 #include <cmath>
-#include <fmt/format.h>
 
 namespace workcell::plant {
 
@@ -24,12 +23,11 @@ void MotionController::begin_sample(std::int64_t k) {
 }
 
 AlterReply MotionController::alter(const AlterCounts& counts) {
-  if (open_ < 0) return {false, "no sample open"};
+  if (open_ < 0) return {AlterReply::Refusal::no_sample_open};
   const Vec3 r = Vec3(counts[0], counts[1], counts[2]) * config_.quantum;
   const double limit = config_.max_speed * config_.sample_period;
   if (r.norm() > limit)
-    return {false, fmt::format("increment of {:.3f} mm exceeds the limit of {:.3f} mm per sample", r.norm() / 1e-3,
-                               limit / 1e-3)};
+    return {AlterReply::Refusal::over_speed_limit, r.norm(), limit};
   points_.back() = point(open_ - 1) + r * (1.0 + config_.scale_error);
   return {};
 }

@@ -40,29 +40,32 @@ Series column_series(const sim::Trace& trace, std::string_view column, std::stri
   return s;
 }
 
-std::vector<std::vector<std::string>> scenario_rows(const sim::Scenario& s) {
+std::vector<std::vector<std::string>> scenario_rows(const sim::Scenario& scenario) {
+  const auto& s = scenario.plant;
+  const auto& c = scenario.controller;
   auto mm = [](double m) { return fmt::format("{:.1f} mm", m * 1e3); };
   auto mm_s = [](double m) { return fmt::format("{:.1f} mm/s", m * 1e3); };
   auto ms = [](double sec) { return fmt::format("{:.1f} ms", sec * 1e3); };
   return {
-      {"scenario", s.name},
-      {"source", s.source},
+      {"scenario", scenario.name},
+      {"source", scenario.source},
       {"conveyor speed v_c", mm_s(s.conveyor.nominal_speed)},
       {"regulation error (1σ)", fmt::format("{:.2f} %", s.conveyor.regulation_error * 100)},
       {"belt encoder resolution", fmt::format("{:.3f} mm/count", s.encoder_resolution * 1e3)},
       {"camera station x", mm(s.camera.station_x)},
       {"workpiece Y_c, Z_d", fmt::format("{:.1f} mm, {:.1f} mm", s.workpiece.lateral * 1e3, s.workpiece.height * 1e3)},
       {"robot home (x0, y0, z0)",
-       fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", s.home.x() * 1e3, s.home.y() * 1e3, s.home.z() * 1e3)},
-      {"path model", s.path.model},
-      {"robot speed V_r", mm_s(s.path.robot_speed)},
-      {"controller delays", s.path.delays == sim::PathConfig::Delays::compensated ? "compensated" : "ignored"},
+       fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", c.cycle.home.x() * 1e3, c.cycle.home.y() * 1e3,
+                   c.cycle.home.z() * 1e3)},
+      {"path model", std::string(c.path.model->name)},
+      {"robot speed V_r", mm_s(c.path.settings.robot_speed)},
+      {"controller delays", c.path.delays == control::PathConfig::Delays::compensated ? "compensated" : "ignored"},
       {"controller τs, τd, τa",
-       fmt::format("{}, {}, {}", ms(s.controller.sample_period), ms(s.controller.preparatory_delay),
-                   ms(s.controller.total_delay))},
+       fmt::format("{}, {}, {}", ms(c.timing.sample_period), ms(c.timing.preparatory_delay), ms(c.timing.total_delay))},
       {"plant τd", ms(s.motion_controller.preparatory_delay)},
       {"ALTER quantum", fmt::format("{:.4f} mm", s.motion_controller.quantum * 1e3)},
-      {"envelope", fmt::format("{} to {}", mm(s.envelope.upstream_limit), mm(s.envelope.downstream_limit))},
+      {"envelope",
+       fmt::format("{} to {}", mm(c.cycle.envelope.upstream_limit), mm(c.cycle.envelope.downstream_limit))},
   };
 }
 
@@ -84,9 +87,10 @@ std::string run_report_html(const sim::RunResult& run, const nlohmann::ordered_j
   x.series.push_back(column_series(run.trace, "workpiece_x_mm", "workpiece"));
   x.series.push_back(column_series(run.trace, "effector_x_mm", "effector"));
   x.series.push_back(column_series(run.trace, "command_x_mm", "command p_r"));
-  x.markers = {{s.envelope.upstream_limit * 1e3, "upstream limit"},
-               {s.envelope.downstream_limit * 1e3, "downstream limit"},
-               {s.camera.station_x * 1e3, "camera station"}};
+  const auto& envelope = s.controller.cycle.envelope;
+  x.markers = {{envelope.upstream_limit * 1e3, "upstream limit"},
+               {envelope.downstream_limit * 1e3, "downstream limit"},
+               {s.plant.camera.station_x * 1e3, "camera station"}};
   page.figure(x);
 
   if (run.summary.sync_start_time) {

@@ -38,8 +38,9 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
   j["model"] = s.model;
   nlohmann::ordered_json params;
   for (const auto& [k, v] : s.model_parameters) params[k] = num(v);
-  params["delays"] = sc.path.delays == PathConfig::Delays::compensated ? "compensated" : "ignored";
-  if (sc.path.model == "reduced-torque") params["solver"] = sc.path.solver;
+  const auto& path = sc.controller.path;
+  params["delays"] = path.delays == control::PathConfig::Delays::compensated ? "compensated" : "ignored";
+  if (path.model->elliptical) params["solver"] = planning::to_string(path.settings.solver);
   j["parameters"] = params;
   if (s.interception_time) {
     const auto& p = *s.interception_point;
@@ -69,7 +70,7 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
   j["observation_time_s"] = or_null(s.observation_time);
   if (s.observation) {
     const auto& o = *s.observation;
-    j["observation"] = {{"identity", o.identity},
+    j["observation"] = {{"identity", o.identity.view()},
                         {"confidence", num(o.confidence)},
                         {"frames", o.frames},
                         {"capture_time_s", num(o.capture_time)},
@@ -94,19 +95,21 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
                              {"peak", peaks}};
   }
   j["clipped_samples"] = s.clipped_samples;
-  const auto& mc = sc.motion_controller;
-  j["timing"] = {{"controller_sample_period_ms", num(sc.controller.sample_period * 1e3)},
-                 {"controller_preparatory_delay_ms", num(sc.controller.preparatory_delay * 1e3)},
-                 {"controller_total_delay_ms", num(sc.controller.total_delay * 1e3)},
+  const auto& mc = sc.plant.motion_controller;
+  const auto& timing = sc.controller.timing;
+  const auto& cycle = sc.controller.cycle;
+  j["timing"] = {{"controller_sample_period_ms", num(timing.sample_period * 1e3)},
+                 {"controller_preparatory_delay_ms", num(timing.preparatory_delay * 1e3)},
+                 {"controller_total_delay_ms", num(timing.total_delay * 1e3)},
                  {"plant_preparatory_delay_ms", num(mc.preparatory_delay * 1e3)},
                  {"plant_total_delay_ms", num((mc.preparatory_delay + mc.sample_period) * 1e3)},
                  {"alter_quantum_mm", num(mc.quantum * 1e3)},
                  {"fine_step_ms", num(s.fine_step * 1e3)}};
-  j["scheme"] = static_cast<int>(sc.scheme);
-  if (sc.scheme != control::ControlScheme::home_intercept) j["waiting_position_mm"] = mm3(sc.waiting_position);
-  j["home_mm"] = mm3(sc.home);
-  j["envelope_mm"] = {{"upstream_limit", num(sc.envelope.upstream_limit * 1e3)},
-                      {"downstream_limit", num(sc.envelope.downstream_limit * 1e3)}};
+  j["scheme"] = static_cast<int>(cycle.scheme);
+  if (cycle.scheme != control::ControlScheme::home_intercept) j["waiting_position_mm"] = mm3(cycle.waiting_position);
+  j["home_mm"] = mm3(cycle.home);
+  j["envelope_mm"] = {{"upstream_limit", num(cycle.envelope.upstream_limit * 1e3)},
+                      {"downstream_limit", num(cycle.envelope.downstream_limit * 1e3)}};
   return j;
 }
 

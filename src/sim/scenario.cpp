@@ -8,8 +8,8 @@
 
 #include "workcell/config/reader.hpp"
 #include "workcell/geometry/units.hpp"
+#include "workcell/plant/arm_factory.hpp"
 #include "workcell/robot/kinematics.hpp"
-#include "workcell/sim/arm_factory.hpp"
 #include "workcell/vision/settings.hpp"
 
 namespace workcell::sim {
@@ -19,15 +19,10 @@ using units::deg;
 using units::mm;
 using units::ms;
 
-planning::ControllerTiming Scenario::model_timing() const {
-  if (path.delays == PathConfig::Delays::compensated) return controller;
-  return {controller.sample_period, 0.0, 0.0};
-}
-
 namespace {
 
 void read_conveyor(config::Table t, Scenario& s) {
-  auto& c = s.conveyor;
+  auto& c = s.plant.conveyor;
   c.nominal_speed = t.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
   const auto profile = t.choice_or("profile", "constant", {"constant", "steps", "stop-restart"});
   if (profile == "steps") {
@@ -59,27 +54,34 @@ void read_conveyor(config::Table t, Scenario& s) {
 
 void read_camera(config::Table& root, Scenario& s) {
   auto cam = root.table("camera");
-  s.camera.station_x = cam.number("station_x_mm", Range::between(-10000, 10000), "mm") * mm;
-  s.camera.frame_length = cam.number_or("frame_length_mm", 46, Range::above(0), "mm") * mm;
-  s.camera.transfer_overhead = cam.number_or("transfer_overhead_ms", 14, Range::at_least(0), "ms") * ms;
+  auto& camera = s.plant.camera;
+  camera.station_x = cam.number("station_x_mm", Range::between(-10000, 10000), "mm") * mm;
+  camera.frame_length = cam.number_or("frame_length_mm", 46, Range::above(0), "mm") * mm;
+  camera.transfer_overhead = cam.number_or("transfer_overhead_ms", 14, Range::at_least(0), "ms") * ms;
+  // The controller's vision task knows its camera as it is.
+  s.controller.vision = {camera.frame_length, camera.transfer_overhead};
   if (auto det = root.optional_table("detector"))
-    s.camera.detector_offset = det->number_or("offset_mm", 18, Range::between(-1000, 1000), "mm") * mm;
+    camera.detector_offset = det->number_or("offset_mm", 18, Range::between(-1000, 1000), "mm") * mm;
   if (auto v = root.optional_table("vision")) {
-    s.vision_source = v->choice_or("source", "ground-truth", {"ground-truth", "camera"});
+    auto& p = s.plant;
+    p.vision_source = v->choice_or("source", "ground-truth", {"ground-truth", "camera"}) == "camera"
+                          ? VisionSource::camera
+                          : VisionSource::ground_truth;
     const auto parts_file = v->string_or("parts_file", vision::PartsLibrary::default_file().string());
-    s.station = std::make_shared<const vision::StationConfig>(vision::read_station_config(*v));
-    if (s.vision_source == "camera") {
+    p.station = std::make_shared<const vision::StationConfig>(vision::read_station_config(*v));
+    if (p.vision_source == VisionSource::camera) {
       try {
-        s.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(parts_file));
+        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(parts_file));
       } catch (const config::Error& e) {
         for (const auto& issue : e.issues()) root.fail("vision", issue.to_string());
       }
     }
-    s.vision.processing_per_frame = v->number_or("processing_ms_per_frame", 29.3, Range::at_least(0), "ms") * ms;
-    s.vision.matching_time = v->number_or("matching_ms", 15, Range::at_least(0), "ms") * ms;
-    s.vision.position_noise = v->number_or("position_noise_mm", 0, Range::between(0, 100), "mm") * mm;
-    s.vision.orientation_noise = v->number_or("orientation_noise_deg", 0, Range::between(0, 180), "deg") * deg;
-    s.vision.seed = static_cast<std::uint64_t>(v->integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    auto& vis = p.vision;
+    vis.processing_per_frame = v->number_or("processing_ms_per_frame", 29.3, Range::at_least(0), "ms") * ms;
+    vis.matching_time = v->number_or("matching_ms", 15, Range::at_least(0), "ms") * ms;
+    vis.position_noise = v->number_or("position_noise_mm", 0, Range::between(0, 100), "mm") * mm;
+    vis.orientation_noise = v->number_or("orientation_noise_deg", 0, Range::between(0, 180), "deg") * deg;
+    vis.seed = static_cast<std::uint64_t>(v->integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   }
 }
 
@@ -95,7 +97,7 @@ std::pair<double, double> part_extent_along(const vision::Part& part, double the
 }
 
 void read_workpiece(config::Table w, Scenario& s) {
-  auto& p = s.workpiece;
+  auto& p = s.plant.workpiece;
   p.part = w.string_or("part", "");
   p.lateral = w.number("lateral_mm", Range::between(-1000, 1000), "mm") * mm;
   p.height = w.number("height_mm", Range::between(-1000, 1000), "mm") * mm;
@@ -103,20 +105,20 @@ void read_workpiece(config::Table w, Scenario& s) {
   p.length = w.number_or("length_mm", 100, Range::above(0), "mm") * mm;
   p.width = w.number_or("width_mm", 50, Range::above(0), "mm") * mm;
   p.leading_extent = 0.5 * p.length;
-  if (s.vision_source == "camera") {
+  if (s.plant.vision_source == VisionSource::camera) {
     // The camera sees the library part: its outline, not length_mm, sets the frames and the detector.
     if (p.part.empty()) w.fail("part", "the camera needs the part's name in the parts library");
     if (w.has("length_mm") || w.has("width_mm"))
       w.fail(w.has("length_mm") ? "length_mm" : "width_mm", "the library part's outline sets its size with the camera");
-    if (s.parts && !p.part.empty()) {
+    if (s.plant.parts && !p.part.empty()) {
       try {
-        std::tie(p.length, p.leading_extent) = part_extent_along(s.parts->get(p.part), p.theta);
+        std::tie(p.length, p.leading_extent) = part_extent_along(s.plant.parts->get(p.part), p.theta);
       } catch (const std::invalid_argument& e) {
         w.fail("part", e.what());
       }
     }
   }
-  const double detector_x = s.camera.station_x + s.camera.detector_offset;
+  const double detector_x = s.plant.camera.station_x + s.plant.camera.detector_offset;
   p.start_x = w.number_or("start_x_mm", (detector_x - p.leading_extent - 0.1) / mm, Range::between(-10000, 10000), "mm") * mm;
   if (p.start_x + p.leading_extent >= detector_x)
     w.fail("start_x_mm", fmt::format("the part must start upstream of the detector at x = {:.1f} mm "
@@ -142,32 +144,35 @@ std::optional<robot::RobotModel> read_robot_model(config::Table& r, std::string_
 }
 
 void read_robot(config::Table r, Scenario& s) {
-  s.arm = r.choice_or("arm", "cartesian-point", {"cartesian-point", "kinematic", "dynamic"});
-  const bool joints = s.arm != "cartesian-point";
-  s.arm_model = read_robot_model(r, "model", "puma560", "tool_mm", joints);
-  s.controller_model =
+  auto& arm = s.plant.arm;
+  const auto kind = r.choice_or("arm", "cartesian-point", {"cartesian-point", "kinematic", "dynamic"});
+  arm.kind = kind == "kinematic" ? plant::ArmKind::kinematic
+             : kind == "dynamic" ? plant::ArmKind::dynamic
+                                 : plant::ArmKind::cartesian_point;
+  const bool joints = arm.has_joints();
+  arm.model = read_robot_model(r, "model", "puma560", "tool_mm", joints);
+  arm.controller_model =
       read_robot_model(r, "controller_model", r.string_or("model", "puma560"), "controller_tool_mm", joints);
-  s.posture = r.string_or("posture", "ruf");
+  // The counter board is described by the motion controller's nominal model: it is the controller's.
+  s.controller.counter_model = arm.controller_model;
   try {
-    const auto f = robot::ConfigurationFilter::parse(s.posture);
+    const auto f = robot::ConfigurationFilter::parse(r.string_or("posture", "ruf"));
     if (!f.right || !f.up || !f.flip) r.fail("posture", "give all three letters: l|r, u|d, n|f (e.g. \"ruf\")");
+    arm.posture = {f.right.value_or(true), f.up.value_or(true), f.flip.value_or(false)};
   } catch (const std::invalid_argument& e) {
     r.fail("posture", e.what());
   }
-  s.payload = r.number_or("payload_kg", 0.0, Range::between(0, 50), "kg");
+  arm.payload = r.number_or("payload_kg", 0.0, Range::between(0, 50), "kg");
+  auto& cycle = s.controller.cycle;
   const auto home = r.numbers("home_mm", 3, Range::between(-5000, 5000), "mm");
-  s.home = Vec3(home[0], home[1], home[2]) * mm;
-  const auto& env = s.envelope;
-  if (std::isfinite(s.home.x()) && (s.home.x() < env.upstream_limit || s.home.x() > env.downstream_limit))
-    r.fail("home_mm", fmt::format("home x = {:.1f} mm must lie inside the working envelope [{:.1f}, {:.1f}] mm",
-                                  s.home.x() / mm, env.upstream_limit / mm, env.downstream_limit / mm));
-  s.return_speed = r.number_or("return_speed_mm_s", 200, Range::between(0, 5000).with_lo_open(), "mm/s") * mm;
-  s.return_acceleration =
+  cycle.home = Vec3(home[0], home[1], home[2]) * mm;
+  cycle.return_move.speed = r.number_or("return_speed_mm_s", 200, Range::between(0, 5000).with_lo_open(), "mm/s") * mm;
+  cycle.return_move.acceleration =
       r.number_or("return_acceleration_mm_s2", 1000, Range::between(0, 1e5).with_lo_open(), "mm/s²") * mm;
 }
 
 void read_timing(config::Table& root, Scenario& s) {
-  auto& c = s.controller;
+  auto& c = s.controller.timing;
   if (auto t = root.optional_table("controller")) {
     c.sample_period = t->number_or("sample_period_ms", 28.8, Range::between(0.1, 1000), "ms") * ms;
     c.preparatory_delay = t->number_or("preparatory_delay_ms", 67.3, Range::between(0, 10000), "ms") * ms;
@@ -178,22 +183,20 @@ void read_timing(config::Table& root, Scenario& s) {
         t->fail("total_delay_ms", fmt::format("must equal sample_period_ms + preparatory_delay_ms = {:.2f} ms (4.2)",
                                               c.total_delay / ms));
     }
-    s.speed_window = static_cast<int>(t->integer_or("speed_window_samples", 1, 1, 100));
+    s.controller.cycle.speed_window = static_cast<int>(
+        t->integer_or("speed_window_samples", 1, 1, control::CycleConfig::kMaxSpeedWindow));
   } else {
     c.total_delay = c.sample_period + c.preparatory_delay;
   }
-  auto& m = s.motion_controller;
+  auto& m = s.plant.motion_controller;
   m.sample_period = c.sample_period;  // the ALTER port's clock is the controller's
   m.preparatory_delay = c.preparatory_delay;
   if (auto t = root.optional_table("motion_controller")) {
     m.preparatory_delay = t->number_or("preparatory_delay_ms", c.preparatory_delay / ms, Range::between(0, 10000), "ms") * ms;
-    if (m.preparatory_delay < m.sample_period)
-      t->fail("preparatory_delay_ms", fmt::format("must be at least the sample period ({:.1f} ms): the cubic of "
-                                                  "segment k needs p[k+1]", m.sample_period / ms));
     m.quantum = t->number_or("alter_quantum_mm", 0.01, Range::between(1e-9, 10).with_lo_open(), "mm") * mm;
     m.max_speed = t->number_or("max_speed_mm_s", 1000, Range::between(0, 1e5).with_lo_open(), "mm/s") * mm;
     m.scale_error = t->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
-    s.fine_step = t->number_or("fine_step_ms", 1.0, Range::between(0.01, 28.8), "ms") * ms;
+    s.simulation.fine_step = t->number_or("fine_step_ms", 1.0, Range::between(0.01, 28.8), "ms") * ms;
   } else {
     m.quantum = 0.01 * mm;
     m.max_speed = 1.0;
@@ -201,49 +204,57 @@ void read_timing(config::Table& root, Scenario& s) {
 }
 
 void read_path(config::Table p, Scenario& s) {
-  s.path.model = p.choice("model", {"minimum-time", "reduced-torque"});
-  s.path.robot_speed = p.number("robot_speed_mm_s", Range::between(0, 5000).with_lo_open(), "mm/s") * mm;
-  s.path.delays = p.choice_or("delays", "compensated", {"compensated", "ignored"}) == "ignored"
-                      ? PathConfig::Delays::ignored
-                      : PathConfig::Delays::compensated;
-  if (s.path.model == "reduced-torque") {
-    s.path.lead = p.number_or("lead_mm", 10, Range::between(0, 1000), "mm") * mm;
-    s.path.solver = p.choice_or("solver", "exact", {"exact", "linearised"});
-    s.path.segments = static_cast<int>(p.integer_or("segments", 3, 1, 32));
+  auto& path = s.controller.path;
+  std::vector<std::string> names;
+  for (const auto& type : planning::path_model_types()) names.emplace_back(type.name);
+  path.model = planning::find_path_model(p.choice("model", names));
+  if (!path.model) path.model = &planning::path_model_types().front();  // the error is recorded
+  auto& settings = path.settings;
+  settings.robot_speed = p.number("robot_speed_mm_s", Range::between(0, 5000).with_lo_open(), "mm/s") * mm;
+  path.delays = p.choice_or("delays", "compensated", {"compensated", "ignored"}) == "ignored"
+                    ? control::PathConfig::Delays::ignored
+                    : control::PathConfig::Delays::compensated;
+  if (path.model->elliptical) {
+    settings.lead = p.number_or("lead_mm", 10, Range::between(0, 1000), "mm") * mm;
+    settings.solver = p.choice_or("solver", "exact", {"exact", "linearised"}) == "linearised"
+                          ? planning::EllipseSolver::linearised
+                          : planning::EllipseSolver::exact;
+    settings.segments = static_cast<int>(p.integer_or("segments", 3, 1, 32));
   }
 }
 
 void read_envelope(config::Table e, Scenario& s) {
-  s.envelope.upstream_limit = e.number("upstream_limit_mm", Range::between(-10000, 10000), "mm") * mm;
-  s.envelope.downstream_limit = e.number("downstream_limit_mm", Range::between(-10000, 10000), "mm") * mm;
-  if (s.envelope.downstream_limit <= s.envelope.upstream_limit)
-    e.fail("downstream_limit_mm", "must be downstream of (greater than) upstream_limit_mm");
+  auto& env = s.controller.cycle.envelope;
+  env.upstream_limit = e.number("upstream_limit_mm", Range::between(-10000, 10000), "mm") * mm;
+  env.downstream_limit = e.number("downstream_limit_mm", Range::between(-10000, 10000), "mm") * mm;
 }
 
 // Appendix J's schemes: the waiting position is given as x, or as d/D (its distance from the camera
 // over the home's distance from the camera); by default 1/3 (scheme 2) or the upstream limit (scheme 3).
 void read_supervisor(config::Table& root, Scenario& s) {
-  s.waiting_position = s.home;
+  auto& c = s.controller.cycle;
+  c.waiting_position = c.home;
   auto t = root.optional_table("supervisor");
   if (!t) return;
   const auto scheme = t->integer_or("scheme", 1, 1, 3);
-  s.scheme = static_cast<control::ControlScheme>(scheme);
-  const double d_home = s.home.x() - s.camera.station_x;
+  c.scheme = static_cast<control::ControlScheme>(scheme);
+  const auto& camera = s.plant.camera;
+  const double d_home = c.home.x() - camera.station_x;
   const auto x = t->optional_number("waiting_x_mm", Range::between(-10000, 10000), "mm");
   const auto fraction = t->optional_number("waiting_fraction", Range::between(0, 1), "(d/D)");
   if (x && fraction) t->fail("waiting_fraction", "give waiting_x_mm or waiting_fraction, not both");
   if (x) {
-    s.waiting_position.x() = *x * mm;
+    c.waiting_position.x() = *x * mm;
   } else if (fraction) {
-    s.waiting_position.x() = s.camera.station_x + *fraction * d_home;
+    c.waiting_position.x() = camera.station_x + *fraction * d_home;
   } else {
-    s.waiting_position.x() = scheme == 3 ? s.envelope.upstream_limit : s.camera.station_x + d_home / 3.0;
+    c.waiting_position.x() = scheme == 3 ? c.envelope.upstream_limit : camera.station_x + d_home / 3.0;
   }
-  const auto& env = s.envelope;
-  if (scheme > 1 && (s.waiting_position.x() < env.upstream_limit - 1e-9 || s.waiting_position.x() > env.downstream_limit))
+  const auto& env = c.envelope;
+  if (scheme > 1 && (c.waiting_position.x() < env.upstream_limit - 1e-9 || c.waiting_position.x() > env.downstream_limit))
     t->fail(x ? "waiting_x_mm" : "waiting_fraction",
             fmt::format("the waiting position x = {:.1f} mm lies outside the working envelope [{:.1f}, {:.1f}] mm",
-                        s.waiting_position.x() / mm, env.upstream_limit / mm, env.downstream_limit / mm));
+                        c.waiting_position.x() / mm, env.upstream_limit / mm, env.downstream_limit / mm));
 }
 
 // Chapter 5's loop: the PID (5.7), its limits, and the measurement's own timing.
@@ -257,19 +268,17 @@ void read_feedback(config::Table& root, Scenario& s) {
   c.gains.td = f->number_or("td_s", 0.0, Range::between(0, 100), "s");
   c.limits.max_output = f->number_or("max_output_mm", 20.0, Range::above(0), "mm") * mm;
   c.max_step = f->number_or("max_step_mm", 1.0, Range::above(0), "mm per sample") * mm;
-  c.engage_after = s.controller.total_delay;
-  c.sample_period = f->number_or("sample_period_ms", s.controller.sample_period / ms, Range::between(1, 1000), "ms") * ms;
-  c.delay = f->number_or("delay_ms", 0.0, Range::between(0, 1000), "ms") * ms;
+  c.engage_after = s.controller.timing.total_delay;
+  c.sample_period =
+      f->number_or("sample_period_ms", s.controller.timing.sample_period / ms, Range::between(1, 1000), "ms") * ms;
+  s.plant.encoder_delay = f->number_or("delay_ms", 0.0, Range::between(0, 1000), "ms") * ms;
   // A calibrated forward model by default: the real arm's own; "puma560-thesis" is the thesis's
   // appendix H, whose ±0.5 mm the loop then cannot see (4.4.3.2 (b)).
   const bool use_own = !f->has("model");
-  s.feedback_model = read_robot_model(*f, "model", "puma560", "tool_mm", enabled && !use_own);
-  if (enabled && use_own) s.feedback_model = s.arm_model;
-  if (!enabled) return;
-  if (s.arm == "cartesian-point" || (s.controller_model && !s.controller_model->encoders))
-    f->fail("enabled", "the feedback reads the joint counters: it needs a PUMA arm (robot.arm = \"kinematic\" or "
-                       "\"dynamic\") whose controller_model has encoders (e.g. \"puma560-thesis\")");
-  s.feedback = c;
+  auto& controller = s.controller;
+  controller.feedback_model = read_robot_model(*f, "model", "puma560", "tool_mm", enabled && !use_own);
+  if (enabled && use_own) controller.feedback_model = s.plant.arm.model;
+  if (enabled) controller.feedback = c;
 }
 
 Scenario read(config::Document& doc) {
@@ -280,8 +289,8 @@ Scenario read(config::Document& doc) {
   s.description = root.string_or("description", "");
   read_conveyor(root.table("conveyor"), s);
   if (auto e = root.optional_table("belt_encoder")) {
-    s.encoder_resolution = e->number_or("resolution_mm", 0.1, Range::between(0, 100).with_lo_open(), "mm") * mm;
-    s.encoder_scale_error = e->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
+    s.plant.encoder_resolution = e->number_or("resolution_mm", 0.1, Range::between(0, 100).with_lo_open(), "mm") * mm;
+    s.plant.encoder_scale_error = e->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
   }
   read_camera(root, s);
   read_workpiece(root.table("workpiece"), s);
@@ -291,27 +300,64 @@ Scenario read(config::Document& doc) {
   read_path(root.table("path"), s);
   read_supervisor(root, s);
   read_feedback(root, s);
-  if (s.arm != "cartesian-point" && s.arm_model && s.controller_model && all_finite(s.home)) {
+  const auto& arm = s.plant.arm;
+  const Vec3& home = s.controller.cycle.home;
+  if (arm.has_joints() && arm.model && arm.controller_model && all_finite(home)) {
     // The robot must be able to stand at home pointing down in its posture.
     auto robot_table = root.table("robot");
     try {
-      if (const auto why = make_arm(s)->reset(s.home)) robot_table.fail("home_mm", *why);
+      if (const auto why = plant::make_arm(arm)->reset(home)) robot_table.fail("home_mm", *why);
     } catch (const std::invalid_argument& e) {
       robot_table.fail("arm", e.what());
     }
   }
   if (auto sim = root.optional_table("simulation"))
-    s.max_time = sim->number_or("max_time_s", 60, Range::between(0, 3600).with_lo_open(), "s");
+    s.simulation.max_time = sim->number_or("max_time_s", 60, Range::between(0, 3600).with_lo_open(), "s");
   if (auto out = root.optional_table("output")) {
     s.output.directory = out->string_or("directory", s.output.directory);
     s.output.html_report = out->boolean_or("html_report", true);
     s.output.settling_time = out->number_or("settling_time_s", 0.5, Range::between(0, 60), "s");
+  }
+  // The rules on the structs themselves, each reported at its key's line.
+  for (auto& issue : validate(s)) {
+    const auto dot = issue.key.find('.');
+    const auto section = issue.key.substr(0, dot);
+    if (auto t = root.optional_table(section); t && dot != std::string::npos)
+      t->fail(issue.key.substr(dot + 1), issue.message);
+    else
+      root.fail(section, issue.message);
   }
   doc.finish();
   return s;
 }
 
 }  // namespace
+
+std::vector<config::Issue> validate(const Scenario& s) {
+  auto issues = s.controller.validate();
+  auto fail = [&](std::string key, std::string message) { issues.push_back({{}, 0, std::move(key), std::move(message)}); };
+  const auto& p = s.plant;
+  if (!(p.encoder_resolution > 0.0) || !std::isfinite(p.encoder_resolution))
+    fail("belt_encoder.resolution_mm", "must be a finite number > 0");
+  const auto& m = p.motion_controller;
+  if (!(m.sample_period > 0.0) || !std::isfinite(m.sample_period))
+    fail("controller.sample_period_ms", "the ALTER port's period must be a finite number > 0");
+  if (!(m.preparatory_delay >= m.sample_period) || !std::isfinite(m.preparatory_delay))
+    fail("motion_controller.preparatory_delay_ms",
+         fmt::format("must be at least the sample period ({:.1f} ms): the cubic of segment k needs p[k+1]",
+                     m.sample_period / ms));
+  if (!(m.quantum > 0.0) || !std::isfinite(m.quantum)) fail("motion_controller.alter_quantum_mm", "must be > 0");
+  if (!(m.max_speed > 0.0) || !std::isfinite(m.max_speed)) fail("motion_controller.max_speed_mm_s", "must be > 0");
+  if (p.arm.has_joints() && (!p.arm.model || !p.arm.controller_model))
+    fail("robot.model", "a PUMA arm needs its robot model and its controller_model");
+  if (p.vision_source == VisionSource::camera && (!p.parts || !p.station))
+    fail("vision.source", "the camera needs the parts library and the station settings");
+  if (!(s.simulation.fine_step > 0.0) || !std::isfinite(s.simulation.fine_step))
+    fail("motion_controller.fine_step_ms", "must be a finite number > 0");
+  if (!(s.simulation.max_time > 0.0) || !std::isfinite(s.simulation.max_time))
+    fail("simulation.max_time_s", "must be a finite number > 0");
+  return issues;
+}
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   auto doc = config::Document::from_file(file);

@@ -79,8 +79,9 @@ Response response(const sim::RunResult& run) {
   out.growth = r1 > 0.0 ? r2 / r1 : 0.0;
   const auto [lo, hi] = std::minmax_element(second.begin(), second.end());
   out.ripple = *hi - *lo;
-  out.period = oscillation_period(second, out.offset, run.scenario.feedback ? run.scenario.feedback->sample_period
-                                                                         : run.scenario.controller.sample_period);
+  const auto& controller = run.scenario.controller;
+  out.period = oscillation_period(second, out.offset,
+                                  controller.feedback ? controller.feedback->sample_period : controller.timing.sample_period);
   out.settling_time = t.back() - t.front();
   for (std::size_t i = e.size(); i-- > 0;) {
     if (std::abs(e[i] - out.offset) > 0.5e-3) {
@@ -94,19 +95,20 @@ Response response(const sim::RunResult& run) {
 
 sim::Scenario with_gains(const sim::Scenario& base, const feedback::PidGains& gains) {
   sim::Scenario s = base;
-  if (!s.feedback) {
-    if (s.arm == "cartesian-point" || !s.controller_model || !s.controller_model->encoders)
+  auto& controller = s.controller;
+  if (!controller.feedback) {
+    if (!s.plant.arm.has_joints() || !controller.counter_model || !controller.counter_model->encoders)
       throw config::Error({config::Issue{s.source, 0, "robot.arm",
                                          "tuning closes the feedback loop: it needs a PUMA arm whose controller_model "
                                          "has encoders"}});
     control::FeedbackConfig c;
-    c.sample_period = s.controller.sample_period;
-    c.engage_after = s.controller.total_delay;
+    c.sample_period = controller.timing.sample_period;
+    c.engage_after = controller.timing.total_delay;
     c.limits.max_output = 0.02;
-    s.feedback = c;
-    s.feedback_model = s.arm_model;
+    controller.feedback = c;
+    controller.feedback_model = s.plant.arm.model;
   }
-  s.feedback->gains = gains;
+  controller.feedback->gains = gains;
   return s;
 }
 

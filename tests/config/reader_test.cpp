@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 using workcell::config::Document;
 using workcell::config::Error;
 using workcell::config::Range;
@@ -91,6 +94,58 @@ TEST(ConfigReader, ATableReadTwiceSharesItsKnownKeys) {
   root.table("belt").number("speed_mm_s", Range::any());
   root.table("belt").numbers("home_mm", 3, Range::any());
   EXPECT_NO_THROW(doc.finish());
+}
+
+TEST(ConfigReader, IgnoredKeysAreKnownButUnread) {
+  auto doc = Document::from_string(kValid + std::string("colour = \"grey\"\n[belt.drive]\nmotor = 3\n"), "cell.toml");
+  auto root = doc.root();
+  auto belt = root.table("belt");
+  belt.number("speed_mm_s", Range::any());
+  belt.ignore({"home_mm", "colour", "drive", "length_mm"});  // absent ones are fine too
+  EXPECT_NO_THROW(doc.finish());
+
+  auto typo = Document::from_string(kValid + std::string("colur = 1\n"), "cell.toml");
+  auto typo_belt = typo.root().table("belt");
+  typo_belt.ignore({"speed_mm_s", "home_mm", "colour"});
+  try {
+    typo.finish();
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    ASSERT_EQ(e.issues().size(), 1u);
+    EXPECT_EQ(e.issues()[0].to_string(),
+              "cell.toml:4: belt.colur: unknown key; expected one of \"colour\", \"home_mm\", \"speed_mm_s\"");
+  }
+}
+
+TEST(ConfigReader, IssuesComeInLineOrder) {
+  auto doc = Document::from_string("[a]\nx = \"one\"\nstray = 1\n[b]\ny = \"two\"\n", "cell.toml");
+  auto root = doc.root();
+  root.table("b").number("y", Range::any());  // read in another order than the file's
+  auto a = root.table("a");
+  a.number("x", Range::any());
+  a.fail("x", "and a second problem on line 2");
+  a.number("z", Range::any());  // missing: the table's line
+  try {
+    doc.finish();
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    std::vector<std::string> keys;
+    for (const auto& i : e.issues()) keys.push_back(i.key + "@" + std::to_string(i.line));
+    EXPECT_THAT(keys, ::testing::ElementsAre("a.z@1", "a.x@2", "a.x@2", "a.stray@3", "b.y@5"));
+    EXPECT_THAT(e.issues()[2].message, HasSubstr("second problem"));  // equal lines keep their order
+    const std::string what = e.what();
+    EXPECT_LT(what.find("cell.toml:1:"), what.find("cell.toml:3:"));
+    EXPECT_LT(what.find("cell.toml:3:"), what.find("cell.toml:5:"));
+  }
+}
+
+TEST(ConfigReader, AnErrorBuiltFromIssuesSortsThem) {
+  const Error e({{"f", 9, "late", "m"}, {"--set k", 0, "", "override"}, {"f", 2, "early", "m"}});
+  ASSERT_EQ(e.issues().size(), 3u);
+  EXPECT_EQ(e.issues()[0].line, 0);
+  EXPECT_EQ(e.issues()[1].key, "early");
+  EXPECT_EQ(e.issues()[2].key, "late");
+  EXPECT_EQ(std::string(e.what()), "--set k: override\nf:2: early: m\nf:9: late: m");
 }
 
 TEST(ConfigReader, MalformedOverride) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fake_ports.hpp"
+
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -11,24 +13,7 @@ using namespace workcell;
 
 namespace {
 
-// A robot port that records what it was sent.
-class RecordingPort final : public plant::RobotPort {
- public:
-  double quantum() const override { return 1e-5; }
-  double sample_period() const override { return 0.0288; }
-  double max_increment() const override { return 0.01; }
-  plant::AlterReply alter(const plant::AlterCounts& c) override {
-    sent.push_back(c);
-    return {};
-  }
-  std::optional<std::string> fault() const override { return std::nullopt; }
-  std::vector<plant::AlterCounts> sent;
-  Vec3 total() const {
-    Vec3 t = Vec3::Zero();
-    for (const auto& c : sent) t += Vec3(c[0], c[1], c[2]) * quantum();
-    return t;
-  }
-};
+using test_support::RecordingPort;
 
 TEST(CommandStreamer, RoundingNeverAccumulates) {
   // 1000 increments of 0.0123456 mm: truncating each would lose 0.0023456 mm per sample

@@ -39,7 +39,7 @@ Compared compare(const sim::Scenario& s, std::optional<double> distance = {}) {
   const auto& sum = c.run.summary;
   EXPECT_EQ(sum.status, "ok") << sum.reason;
   if (sum.status != "ok") return c;
-  c.cell.controller.detection_phase = std::fmod(*sum.detect_time, s.controller.sample_period);
+  c.cell.controller.detection_phase = std::fmod(*sum.detect_time, s.controller.timing.sample_period);
   if (distance) c.cell = design::with_distance(c.cell, *distance);
   c.model = design::cycle(c.cell);
   // The Summary has no departure time: the first sample of the interception phase, plus τd, and
@@ -47,10 +47,10 @@ Compared compare(const sim::Scenario& s, std::optional<double> distance = {}) {
   const auto& rows = c.run.trace.rows;
   const auto first = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return std::string_view(r.phase) == "intercept"; });
   const auto held = std::count_if(rows.begin(), rows.end(), [](const auto& r) { return std::string_view(r.phase) == "wait"; });
-  c.intercept_time = *sum.interception_time - (first->time + s.motion_controller.preparatory_delay);
-  c.intercept_distance = sum.interception_point->x() - s.camera.station_x;
-  c.productive_time = *sum.productive_space / s.conveyor.nominal_speed;
-  c.hold_time = static_cast<double>(held) * s.controller.sample_period;
+  c.intercept_time = *sum.interception_time - (first->time + s.plant.motion_controller.preparatory_delay);
+  c.intercept_distance = sum.interception_point->x() - s.plant.camera.station_x;
+  c.productive_time = *sum.productive_space / s.plant.conveyor.nominal_speed;
+  c.hold_time = static_cast<double>(held) * s.controller.timing.sample_period;
   return c;
 }
 
@@ -106,7 +106,7 @@ TEST(AgainstSimulator, SchemesTwoAndThree) {
         EXPECT_LT(pct(c.intercept_distance, t.intercept_distance), 2.0) << where;
         EXPECT_LT(pct(c.productive_time, t.productive_time), 2.0) << where;
         EXPECT_LT(pct(*c.run.summary.cycle_time, t.cycle_time), 2.0) << where;
-        EXPECT_NEAR(c.hold_time, t.hold_time, 1.5 * s.controller.sample_period) << where;
+        EXPECT_NEAR(c.hold_time, t.hold_time, 1.5 * s.controller.timing.sample_period) << where;
         worst_dm = std::max(worst_dm, pct(c.intercept_distance, t.intercept_distance));
         worst_tw = std::max(worst_tw, pct(c.productive_time, t.productive_time));
         worst_cycle = std::max(worst_cycle, pct(*c.run.summary.cycle_time, t.cycle_time));
@@ -121,23 +121,25 @@ TEST(AgainstSimulator, OptimalDistanceIsOptimalInSimulation) {
     const std::vector<std::string> base = {fmt::format("path.robot_speed_mm_s={}", 100.0 * mu)};
     const auto nominal = thesis_cell(base);
     auto cell = design::cell_from_scenario(nominal);
-    cell.controller.detection_phase = std::fmod(*sim::simulate(nominal).summary.detect_time, nominal.controller.sample_period);
+    cell.controller.detection_phase =
+        std::fmod(*sim::simulate(nominal).summary.detect_time, nominal.controller.timing.sample_period);
     const auto dstar = design::optimal_distance(cell);
     ASSERT_TRUE(dstar);
     const auto at = [&](double factor) {
       auto o = base;
-      o.push_back(fmt::format("camera.station_x_mm={}", (nominal.home.x() - factor * *dstar) * 1e3));
+      o.push_back(fmt::format("camera.station_x_mm={}", (nominal.controller.cycle.home.x() - factor * *dstar) * 1e3));
       return compare(thesis_cell(o));
     };
     const auto closer = at(0.95), optimal = at(1.0), farther = at(1.05);
-    const double best = (nominal.envelope.downstream_limit - nominal.envelope.upstream_limit) / nominal.conveyor.nominal_speed;
+    const auto& envelope = nominal.controller.cycle.envelope;
+    const double best = (envelope.downstream_limit - envelope.upstream_limit) / nominal.plant.conveyor.nominal_speed;
     // At D*: (nearly) the whole envelope is productive and the robot (nearly) never waits.
     EXPECT_GT(optimal.productive_time, 0.995 * best) << mu;
-    EXPECT_LE(optimal.hold_time, nominal.controller.sample_period + 1e-9) << mu;
+    EXPECT_LE(optimal.hold_time, nominal.controller.timing.sample_period + 1e-9) << mu;
     // 5 % closer: under-sized, less productive time; 5 % farther: no more productive time (but for
     // where the interception's last sample falls, one τs at most), and idle.
     EXPECT_LT(closer.productive_time, optimal.productive_time - 0.1) << mu;
-    EXPECT_LT(farther.productive_time, optimal.productive_time + nominal.controller.sample_period) << mu;
+    EXPECT_LT(farther.productive_time, optimal.productive_time + nominal.controller.timing.sample_period) << mu;
     EXPECT_GT(farther.hold_time, 0.2) << mu;
     EXPECT_GT(farther.model.timing->idle_time, 0.0) << mu;
   }

@@ -18,7 +18,7 @@ TEST(SolveIntercept, MeetsThePartAtRobotSpeed) {
     const Vec3 c(-std::abs(pos(rng)) - 0.05, pos(rng) * 0.3, pos(rng) * 0.3);
     const double vc = speed(rng), vr = vc * (1.0 + std::abs(pos(rng)) * 3);
     const auto sol = solve_intercept(c, vc, vr);
-    ASSERT_TRUE(sol.time) << sol.reason;
+    ASSERT_TRUE(sol.time) << describe(*sol.refusal);
     const double t = *sol.time;
     EXPECT_GT(t, 0.0);
     EXPECT_NEAR((c + Vec3(vc * t, 0, 0)).norm(), vr * t, 1e-12);
@@ -41,7 +41,9 @@ TEST(SolveIntercept, AppendixDNoRealRoot) {
   EXPECT_FALSE(sol.time);
   EXPECT_LT(sol.g, 0.0);
   EXPECT_NEAR(sol.speed_ratio, 0.5, 1e-12);
-  EXPECT_NE(sol.reason.find("appendix D"), std::string::npos);
+  ASSERT_TRUE(sol.refusal);
+  EXPECT_EQ(sol.refusal->code, Refusal::Code::robot_slower_than_belt);
+  EXPECT_NE(describe(*sol.refusal).find("appendix D"), std::string::npos);
 }
 
 TEST(SolveIntercept, SlowRobotCanStillMeetAnOncomingPart) {
@@ -56,7 +58,9 @@ TEST(SolveIntercept, SlowRobotCanStillMeetAnOncomingPart) {
 TEST(SolveIntercept, PartAlreadyPastASlowRobot) {
   const auto sol = solve_intercept(Vec3(0.3, 0.0, 0.0), 0.2, 0.1);
   EXPECT_FALSE(sol.time);
-  EXPECT_NE(sol.reason.find("downstream"), std::string::npos);
+  ASSERT_TRUE(sol.refusal);
+  EXPECT_EQ(sol.refusal->code, Refusal::Code::cannot_catch_up);
+  EXPECT_NE(describe(*sol.refusal).find("downstream"), std::string::npos);
 }
 
 ControllerTiming thesis_timing() { return {0.0288, 0.0673, 0.0961}; }

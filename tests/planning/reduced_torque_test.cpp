@@ -83,7 +83,7 @@ TEST(VirtualInterception, ExactSolverSatisfies429) {
     const auto p = thesis_like(-1.2 * u(rng) - 0.05, 0.3 * (u(rng) - 0.5), -0.4 * u(rng), kHalfPi * u(rng), vc,
                                vc * (1.05 + 3 * u(rng)));
     const auto sol = solve_virtual_interception_exact(p);
-    ASSERT_TRUE(sol.x_vo) << sol.reason;
+    ASSERT_TRUE(sol.x_vo) << describe(*sol.refusal);
     // (4.29): a·E(α, φ) = (V_r/v_c)(x_vo − C1), to 1e-9 relative.
     const double rhs = p.robot_speed / p.belt_speed * (*sol.x_vo - p.c1);
     const double a = std::hypot(*sol.x_vo, p.y_mo);
@@ -103,7 +103,9 @@ TEST(VirtualInterception, NoSolutionForASlowRobot) {
   // A robot slower than the belt chasing a part that is already downstream.
   const auto sol = solve_virtual_interception_exact(thesis_like(0.2, 0.1, -0.2, kHalfPi, 0.2, 0.1));
   EXPECT_FALSE(sol.x_vo);
-  EXPECT_NE(sol.reason.find("4.29"), std::string::npos);
+  ASSERT_TRUE(sol.refusal);
+  EXPECT_EQ(sol.refusal->code, Refusal::Code::no_elliptical_interception);
+  EXPECT_NE(describe(*sol.refusal).find("4.29"), std::string::npos);
 }
 
 TEST(VirtualInterception, LinearisedSolverErrorShrinksWithSegments) {

@@ -1,1 +1,1 @@
-workcell_test(plant_tests SOURCES motion_controller_test.cpp DEPENDS workcell_plant)
+workcell_test(plant_tests SOURCES motion_controller_test.cpp puma_arm_test.cpp DEPENDS workcell_plant)

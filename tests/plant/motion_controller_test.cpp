@@ -21,7 +21,7 @@ MotionControllerConfig config() {
 TEST(MotionController, HoldsUntilTheFirstSegmentStarts) {
   MotionController mc(config(), Vec3(0.2, 0.0, 0.0));
   mc.begin_sample(0);
-  ASSERT_TRUE(mc.alter({1000, 0, 0}).accepted);  // 1 mm
+  ASSERT_TRUE(mc.alter({1000, 0, 0}).accepted());  // 1 mm
   for (std::int64_t k = 1; k < 10; ++k) mc.begin_sample(k);
   EXPECT_EQ(mc.setpoint(kTd - 1e-6).x(), 0.2);
 }
@@ -33,7 +33,7 @@ TEST(MotionController, ReachesEachCommandTotalDelayLater) {
   const double tau_a = kTd + kTs;
   for (std::int64_t k = 0; k < 40; ++k) {
     mc.begin_sample(k);
-    ASSERT_TRUE(mc.alter({2880, -1000, 0}).accepted);
+    ASSERT_TRUE(mc.alter({2880, -1000, 0}).accepted());
     if (k >= 8) {
       const std::int64_t j = k - 4;  // a sample whose neighbours are all known
       const Vec3 p_j = Vec3(2880e-6, -1000e-6, 0.0) * static_cast<double>(j + 1);
@@ -62,8 +62,9 @@ TEST(MotionController, RefusesIncrementOverTheSpeedLimitAndHolds) {
   MotionController mc(config(), Vec3::Zero());
   mc.begin_sample(0);
   const auto reply = mc.alter({40000, 0, 0});  // 40 mm in 28.8 ms = 1.39 m/s
-  EXPECT_FALSE(reply.accepted);
-  EXPECT_NE(reply.reason.find("exceeds the limit"), std::string::npos);
+  EXPECT_FALSE(reply.accepted());
+  EXPECT_EQ(reply.refusal, AlterReply::Refusal::over_speed_limit);
+  EXPECT_NE(describe(reply).find("exceeds the limit"), std::string::npos);
   EXPECT_EQ(mc.commanded(), Vec3::Zero());
 }
 

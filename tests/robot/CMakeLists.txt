@@ -7,7 +7,6 @@ workcell_test(robot_tests
     counters_test.cpp
     differentiation_test.cpp
     model_file_test.cpp
-    arms_test.cpp
   DEPENDS workcell_robot orocos-kdl)
-workcell_test(robot_cli_tests SOURCES cli_test.cpp DEPENDS workcell_robot nlohmann_json::nlohmann_json)
+workcell_test(robot_cli_tests SOURCES cli_test.cpp DEPENDS workcell_robot workcell_test_support nlohmann_json::nlohmann_json)
 add_dependencies(robot_cli_tests workcell)

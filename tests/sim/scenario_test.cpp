@@ -60,13 +60,13 @@ TEST(Scenario, EveryShippedScenarioLoads) {
 
 TEST(Scenario, ThesisCellValues) {
   const auto s = load_scenario(test_support::scenario_path("thesis-cell-100"));
-  EXPECT_DOUBLE_EQ(s.home.x(), 0.21);
-  EXPECT_DOUBLE_EQ(s.camera.station_x, -0.79);
-  EXPECT_DOUBLE_EQ(s.envelope.upstream_limit, -0.62);
-  EXPECT_DOUBLE_EQ(s.envelope.downstream_limit, 0.61);
-  EXPECT_DOUBLE_EQ(s.path.robot_speed, 0.2);
-  EXPECT_DOUBLE_EQ(s.conveyor.nominal_speed, 0.1);
-  EXPECT_NEAR(s.controller.total_delay, 0.0961, 1e-12);
+  EXPECT_DOUBLE_EQ(s.controller.cycle.home.x(), 0.21);
+  EXPECT_DOUBLE_EQ(s.plant.camera.station_x, -0.79);
+  EXPECT_DOUBLE_EQ(s.controller.cycle.envelope.upstream_limit, -0.62);
+  EXPECT_DOUBLE_EQ(s.controller.cycle.envelope.downstream_limit, 0.61);
+  EXPECT_DOUBLE_EQ(s.controller.path.settings.robot_speed, 0.2);
+  EXPECT_DOUBLE_EQ(s.plant.conveyor.nominal_speed, 0.1);
+  EXPECT_NEAR(s.controller.timing.total_delay, 0.0961, 1e-12);
 }
 
 TEST(Scenario, UnknownKey) {
@@ -105,9 +105,9 @@ TEST(Scenario, PlantDelayShorterThanSamplePeriod) {
 TEST(Scenario, OverridesUseTheScenarioKeys) {
   const auto s = load_scenario(test_support::scenario_path("thesis-cell-100"),
                                {"conveyor.speed_mm_s=150", "path.delays=ignored"});
-  EXPECT_DOUBLE_EQ(s.conveyor.nominal_speed, 0.15);
-  EXPECT_EQ(s.path.delays, PathConfig::Delays::ignored);
-  EXPECT_EQ(s.model_timing().total_delay, 0.0);
+  EXPECT_DOUBLE_EQ(s.plant.conveyor.nominal_speed, 0.15);
+  EXPECT_EQ(s.controller.path.delays, workcell::control::PathConfig::Delays::ignored);
+  EXPECT_EQ(s.controller.model_timing().total_delay, 0.0);
   try {
     load_scenario(test_support::scenario_path("thesis-cell-100"), {"conveyor.speed_mm_s=fast"});
     FAIL() << "accepted a string speed";

@@ -39,11 +39,11 @@ TEST_P(PerfectSynchronisation, SteadyErrorBelowFiftyMicrons) {
   EXPECT_LT(s.sync_error->max, 0.05e-3) << "v_c = " << vc;
   // The interception itself lands on the part: the error at the interception instant is small too.
   const auto& p = *s.interception_point;
-  EXPECT_GT(p.x(), run.scenario.envelope.upstream_limit);
-  EXPECT_LT(p.x(), run.scenario.envelope.downstream_limit);
+  EXPECT_GT(p.x(), run.scenario.controller.cycle.envelope.upstream_limit);
+  EXPECT_LT(p.x(), run.scenario.controller.cycle.envelope.downstream_limit);
   ASSERT_TRUE(s.productive_space);
   // For MT synchronisation starts at the interception point.
-  EXPECT_NEAR(*s.productive_space, run.scenario.envelope.downstream_limit - p.x(), 1e-12);
+  EXPECT_NEAR(*s.productive_space, run.scenario.controller.cycle.envelope.downstream_limit - p.x(), 1e-12);
 }
 INSTANTIATE_TEST_SUITE_P(BeltSpeeds, PerfectSynchronisation, ::testing::Values(100.0, 150.0, 200.0));
 
@@ -76,7 +76,7 @@ TEST(Simulation, ConveyorStopAndRestartDuringSynchronisation) {
   const auto sc = load_scenario(scenario_path("stop-restart"), {"motion_controller.alter_quantum_mm=0.000001"});
   const auto run = simulate(sc);
   ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
-  const double ta = sc.conveyor.stop_time, tb = sc.conveyor.restart_time;
+  const double ta = sc.plant.conveyor.stop_time, tb = sc.plant.conveyor.restart_time;
   ASSERT_LT(*run.summary.sync_start_time, ta - 0.5) << "the stop must fall in synchronisation";
   const auto& tr = run.trace;
   // The effector comes to rest while the belt is stopped (after the controller's delay).
@@ -100,9 +100,9 @@ TEST(Simulation, InfeasibleInterceptionIsRefusedAndRobotStaysHome) {
   EXPECT_FALSE(run.summary.interception_time);
   const auto& tr = run.trace;
   for (const auto& r : tr.rows) {
-    EXPECT_NEAR(r.values[tr.column("effector_x_mm")], sc.home.x() * 1e3, 1e-9);
-    EXPECT_NEAR(r.values[tr.column("effector_y_mm")], sc.home.y() * 1e3, 1e-9);
-    EXPECT_NEAR(r.values[tr.column("effector_z_mm")], sc.home.z() * 1e3, 1e-9);
+    EXPECT_NEAR(r.values[tr.column("effector_x_mm")], sc.controller.cycle.home.x() * 1e3, 1e-9);
+    EXPECT_NEAR(r.values[tr.column("effector_y_mm")], sc.controller.cycle.home.y() * 1e3, 1e-9);
+    EXPECT_NEAR(r.values[tr.column("effector_z_mm")], sc.controller.cycle.home.z() * 1e3, 1e-9);
   }
   const auto j = summary_json(run);
   EXPECT_EQ(j["status"], "refused");
@@ -227,7 +227,7 @@ TEST(Simulation, CameraInTheLoopLocatesAndIdentifiesThePart) {
     const auto run = simulate(load_scenario(scenario_path("thesis-cell-camera"), o));
     ASSERT_EQ(run.summary.status, "ok") << part << ": " << run.summary.reason;
     const auto& obs = *run.summary.observation;
-    EXPECT_EQ(obs.identity, part);
+    EXPECT_EQ(obs.identity.view(), part);
     EXPECT_GE(obs.frames, 2);
     EXPECT_LT((obs.position - run.summary.true_target_at_capture).head<2>().norm(), 1e-3) << part;
     // The vision error is the synchronisation error: well under a millimetre.
@@ -248,7 +248,7 @@ TEST(Simulation, ReturnsHome) {
   const auto run = simulate(ideal_cell(150.0));
   const auto& last = run.trace.rows.back();
   const auto& tr = run.trace;
-  const auto& home = run.scenario.home;
+  const auto& home = run.scenario.controller.cycle.home;
   EXPECT_NEAR(last.values[tr.column("effector_x_mm")], home.x() * 1e3, 1e-6);
   EXPECT_NEAR(last.values[tr.column("effector_y_mm")], home.y() * 1e3, 1e-6);
   EXPECT_NEAR(last.values[tr.column("effector_z_mm")], home.z() * 1e3, 1e-6);

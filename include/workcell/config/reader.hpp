@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -31,7 +32,7 @@ struct Issue {
   std::string to_string() const;
 };
 
-// Thrown once per document with every issue it has.
+// Thrown once per document with every issue it has, in line order (issues on one line as recorded).
 class Error : public std::runtime_error {
  public:
   explicit Error(std::vector<Issue> issues);
@@ -89,6 +90,11 @@ class Table {
   Table table(std::string_view key);                         // required sub-table
   std::optional<Table> optional_table(std::string_view key);  // absent: nullopt
   std::vector<Table> tables(std::string_view key);           // array of tables; absent: empty
+
+  // Marks keys as known without reading them: keys that another reader of the same file uses (a
+  // scenario's run settings, in a design cell). Their values are not checked, and a sub-table among
+  // them is accepted with whatever it holds.
+  void ignore(std::initializer_list<std::string_view> keys);
 
   // Records a problem with a key of this table (for checks that involve several keys).
   void fail(std::string_view key, std::string message);

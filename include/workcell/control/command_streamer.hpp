@@ -7,9 +7,9 @@
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <string>
 
 #include "workcell/geometry/vector.hpp"
+#include "workcell/control/reason.hpp"
 #include "workcell/plant/ports.hpp"
 
 namespace workcell::control {
@@ -21,7 +21,7 @@ class CommandStreamer {
   struct Result {
     bool sent = false;     // an increment (possibly zero) reached the robot
     bool clipped = false;  // limited to the port's maximum increment
-    std::optional<std::string> problem;  // why nothing (or less) was sent
+    std::optional<Reason> problem;  // why nothing (or less) was sent
   };
   Result send(const Vec3& increment);
 

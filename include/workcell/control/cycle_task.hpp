@@ -3,16 +3,16 @@
 // let vision acquire and analyse, intercept the part with the path model, synchronise with it
 // until the downstream limit of the envelope, return home. It runs once per sample period τs,
 // reads the belt encoder and the vision reports, and streams increments to the robot's port.
+#include <array>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <optional>
-#include <string>
 
 #include "workcell/control/channel.hpp"
 #include "workcell/control/command_streamer.hpp"
 #include "workcell/control/feedback_sample.hpp"
 #include "workcell/control/observation.hpp"
+#include "workcell/control/reason.hpp"
 #include "workcell/control/task.hpp"
 #include "workcell/planning/path_model.hpp"
 #include "workcell/planning/point_to_point.hpp"
@@ -43,7 +43,8 @@ struct CycleConfig {
   Vec3 waiting_position = Vec3::Zero();  // schemes 2 and 3
   Envelope envelope;
   planning::MoveLimits return_move;
-  int speed_window = 1;  // samples over which v_c[k] is measured from the encoder
+  int speed_window = 1;  // samples over which v_c[k] is measured from the encoder (1 … kMaxSpeedWindow)
+  static constexpr int kMaxSpeedWindow = 100;
 };
 
 // Published every sample.
@@ -59,9 +60,9 @@ struct CycleEvents {
   std::optional<double> detect_time, observation_time, track_start_time, return_time, done_time;
   std::optional<double> interception_command_time;  // the sample of the last interception increment
   std::optional<Vec3> interception_command;         // p_r at that sample
-  std::optional<std::string> refusal;               // refused before moving
-  std::optional<std::string> abort_reason;          // given up after moving
-  std::optional<std::string> fault;                 // the robot or the command guard complained
+  std::optional<Reason> refusal;                    // refused before moving
+  std::optional<Reason> abort_reason;               // given up after moving
+  std::optional<Reason> fault;                      // the robot or the command guard complained
   std::int64_t clipped_samples = 0;
 };
 
@@ -72,7 +73,7 @@ class CycleTask final : public Task {
             const Channel<VisionReport>& vision);
 
   std::string_view name() const override { return "cycle"; }
-  void step(double now) override;
+  void step(const Release& release) override;
 
   const Channel<CycleStatus>& status() const { return status_; }
   const CycleEvents& events() const { return events_; }
@@ -84,7 +85,7 @@ class CycleTask final : public Task {
   void attach_feedback(const Channel<FeedbackSample>& feedback) { feedback_.emplace(feedback); }
 
  private:
-  double measure_belt_speed(std::int64_t counts);
+  double measure_belt_speed(std::int64_t counts, double now);
   Vec3 track(double now, const Vec3& part, double belt_speed);
   Vec3 rest_position() const;  // where the robot goes back to after the cycle
   void finish_with(CyclePhase phase, double now);
@@ -102,9 +103,15 @@ class CycleTask final : public Task {
   CycleEvents events_;
   CyclePhase phase_ = CyclePhase::idle;
   std::optional<Observation> observation_;
-  std::deque<std::int64_t> counts_history_;
+  // The last speed_window + 1 encoder readings and their times, oldest first from history_start_.
+  struct Reading {
+    std::int64_t counts = 0;
+    double time = 0.0;
+  };
+  std::array<Reading, CycleConfig::kMaxSpeedWindow + 1> history_{};
+  std::size_t history_size_ = 0, history_start_ = 0;
   std::optional<Reader<FeedbackSample>> feedback_;
-  std::int64_t k_ = 0;
+  std::int64_t k_ = 0;  // this release's index
 };
 
 }  // namespace workcell::control

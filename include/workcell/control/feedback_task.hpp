@@ -2,10 +2,11 @@
 // The overall feedback loop of chapter 5 (fig. 5.2): at its own sampling instants the task reads
 // the joint counters, unwraps them, compensates the wrist coupling (appendix H) and runs the
 // controller's nominal forward kinematics to get x_act; e_x = p_w − x_act goes into the velocity-form
-// PID (5.7). The result reaches the path task after the measurement's transfer and computation
-// delay; the path task adds the change of the PID output to its x increment (5.8 read as a position
-// offset, DESIGN.md erratum 7, docs/feedback.md).
-#include <deque>
+// PID (5.7); the path task adds the PID output to its x increment (5.8 read as a position offset,
+// docs/errata.md, docs/feedback.md). A release's result is published at the next release (its
+// computation has the whole period), so the path task sees it one period after the counters were
+// read, whatever the executive; how late the counters themselves arrive is the encoder board's (the
+// plant's) business.
 #include <optional>
 
 #include "workcell/control/channel.hpp"
@@ -24,7 +25,6 @@ struct FeedbackConfig {
   feedback::PidLimits limits;
   double max_step = 1e-3;         // m per sample the offset may move: no jump the robot cannot follow
   double sample_period = 0.0288;  // s
-  double delay = 0.0;             // s, transfer + computation of one measurement
   // The loop closes this long after synchronisation starts in the path task: the effector reaches
   // the first synchronisation command τa later, before that the error is the approach itself.
   double engage_after = 0.0961;   // s
@@ -33,14 +33,13 @@ struct FeedbackConfig {
 class FeedbackTask final : public Task {
  public:
   // `counters` describes the counter board (encoders, coupling; its DH angles are what the counters
-  // count, preset at `counter_start`); `kinematics` is the model the loop's forward kinematics use
-  // (same joint coordinates, its own lengths and tool: how well it is calibrated is how well the
-  // loop can see the arm).
-  FeedbackTask(const FeedbackConfig& config, const robot::RobotModel& counters, const robot::Joints& counter_start,
-               const robot::RobotModel& kinematics, const plant::JointEncoderBoard& board,
-               const Channel<CycleStatus>& cycle);
+  // count, preset at the board's preset angles); `kinematics` is the model the loop's forward
+  // kinematics use (same joint coordinates, its own lengths and tool: how well it is calibrated is
+  // how well the loop can see the arm).
+  FeedbackTask(const FeedbackConfig& config, const robot::RobotModel& counters, const robot::RobotModel& kinematics,
+               const plant::JointEncoderBoard& board, const Channel<CycleStatus>& cycle);
   std::string_view name() const override { return "feedback"; }
-  void step(double now) override;
+  void step(const Release& release) override;
   const Channel<FeedbackSample>& output() const { return output_; }
   // The tool position from the counters, by the nominal model (what the loop measures).
   Vec3 measure();
@@ -54,9 +53,9 @@ class FeedbackTask final : public Task {
   Reader<CycleStatus> cycle_;
   robot::CounterReader reader_;
   feedback::VelocityPid pid_;
-  std::deque<FeedbackSample> in_flight_;  // measured, not yet delivered
   std::optional<double> synchronising_since_;
   bool was_active_ = false;
+  std::optional<FeedbackSample> pending_;  // computed in the last release, published in this one
   double offset_ = 0.0;  // the offset handed to the path task: u[k] through the slew limit
   Channel<FeedbackSample> output_;
 };

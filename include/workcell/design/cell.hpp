@@ -1,8 +1,8 @@
 #pragma once
 // A workcell as its designer describes it (appendix J): conveyor, camera station and image
 // analysis, the robot's home and speeds, the working envelope and the control scheme. The cell
-// frame is the robot base frame (x downstream); files are TOML with units in the key names
-// (docs/design.md).
+// frame is the robot base frame (x downstream). A cell file is TOML in a simulator scenario's keys
+// and units, so every scenario is a cell file (docs/design.md).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -80,7 +80,8 @@ struct Cell {
 // waiting position given as x stay where they are in the robot frame.
 Cell with_distance(Cell cell, double distance);
 
-// Reads and checks a cell file; throws config::Error listing every problem with file, line and key.
+// Reads and checks a cell file (or a scenario: the keys of the run it also has are accepted unused);
+// throws config::Error listing every problem with file, line and key, unknown keys included.
 Cell load_cell(const std::filesystem::path& file);
 Cell parse_cell(std::string_view text, const std::string& source_name);
 

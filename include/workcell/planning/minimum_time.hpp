@@ -3,9 +3,9 @@
 // constant speed V_r aimed at where the part will be when the robot gets there, then
 // synchronisation that leads the part by the controller's delay (4.10–4.12).
 #include <optional>
-#include <string>
 
 #include "workcell/planning/path_model.hpp"
+#include "workcell/planning/refusal.hpp"
 
 namespace workcell::planning {
 
@@ -13,7 +13,7 @@ namespace workcell::planning {
 // moving at V_r meets a part now at relative position C (C1 along the belt) moving at v_c along x.
 struct InterceptSolution {
   std::optional<double> time;  // T, s; empty when no real, positive root exists
-  std::string reason;          // why not (appendix D)
+  std::optional<Refusal> refusal;  // why not (appendix D)
   double speed_ratio = 0.0;    // r = V_r / v_c (appendix D)
   double g = 0.0;              // 1 + (r² − 1)·f of (D.3); a real root needs g ≥ 0 when r < 1
 };

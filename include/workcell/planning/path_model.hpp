@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "workcell/geometry/vector.hpp"
+#include "workcell/planning/refusal.hpp"
 
 namespace workcell::planning {
 
@@ -35,7 +36,7 @@ struct PathStep {
   Vec3 increment = Vec3::Zero();  // r[k], m
   Phase phase = Phase::intercept;  // the phase this increment belongs to
   bool interception_completed = false;  // this increment is the last of the interception
-  std::optional<std::string> refusal;  // no path exists (then increment is zero)
+  std::optional<Refusal> refusal;  // no path exists (then increment is zero)
   double predicted_intercept_time = 0.0;  // m[k]·τs, s (interception phase only)
 };
 

@@ -40,7 +40,7 @@ struct EllipseProblem {
 
 struct EllipseSolution {
   std::optional<double> x_vo;  // x_v − x_0, m
-  std::string reason;          // why none
+  std::optional<Refusal> refusal;  // why none
 };
 
 // Solves (4.29): a(x_vo)·E(α(x_vo), β) = (V_r/v_c)·(x_vo − C1), written v_c·S − V_r·(x_vo − C1) = 0 so

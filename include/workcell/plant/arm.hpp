@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "workcell/geometry/vector.hpp"
+#include "workcell/robot/counters.hpp"
+#include "workcell/robot/types.hpp"
 
 namespace workcell::plant {
 
@@ -29,6 +31,11 @@ class Arm {
   // in the same order; the trace appends them to every row.
   virtual std::vector<std::string> trace_columns() const { return {}; }
   virtual void append_trace_values(std::vector<double>& /*row*/) const {}
+
+  // The joint counter board, for arms with joint encoders (nullptr otherwise), and the DH angles its
+  // counters were preset at.
+  virtual const robot::JointCounters* counters() const { return nullptr; }
+  virtual robot::Joints counter_start() const { return robot::Joints::Zero(); }
 };
 
 }  // namespace workcell::plant

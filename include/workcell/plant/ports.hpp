@@ -1,11 +1,17 @@
 #pragma once
-// What the controller sees of the plant, simulated or real: the robot's ALTER-like port and the
-// belt encoder. The controller's tasks talk only to these; the simulator implements them over its
-// models, and a driver for a real cell implements them over its hardware link.
+// What the controller sees of the plant, simulated or real: the robot's ALTER-like port, the joint
+// encoder board, the belt encoder and the camera station. The controller's tasks talk only to
+// these; the simulator implements them over its models (sim/), a driver for a real cell over its
+// hardware link. Everything here is plain data with codes: the periodic path never carries text.
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
+
+#include "workcell/geometry/vector.hpp"
+#include "workcell/vision/analysis.hpp"
 
 namespace workcell::plant {
 
@@ -13,9 +19,13 @@ namespace workcell::plant {
 using AlterCounts = std::array<std::int32_t, 3>;
 
 struct AlterReply {
-  bool accepted = true;
-  std::string reason;  // why it was refused (the robot then holds for this sample)
+  enum class Refusal : std::uint8_t { none, no_sample_open, over_speed_limit };
+  Refusal refusal = Refusal::none;  // refused: the robot then holds for this sample
+  double increment = 0.0;           // m, |increment| (over_speed_limit)
+  double limit = 0.0;               // m per sample (over_speed_limit)
+  bool accepted() const { return refusal == Refusal::none; }
 };
+std::string describe(const AlterReply& reply);
 
 class RobotPort {
  public:
@@ -25,8 +35,9 @@ class RobotPort {
   virtual double max_increment() const = 0;  // metres, largest accepted |increment| per period
   // The increment for the current sample period; at most one per period (a later call replaces it).
   virtual AlterReply alter(const AlterCounts& counts) = 0;
-  // Set when the robot stopped on its own (joint limit, singularity, servo fault).
-  virtual std::optional<std::string> fault() const = 0;
+  // Set when the robot stopped on its own (joint limit, singularity, servo fault); the robot's
+  // driver says why at the edge.
+  virtual bool faulted() const = 0;
 };
 
 // The joint-angle acquisition board of the thesis (2.4.2, appendix B): six 16-bit up/down counters
@@ -35,6 +46,8 @@ class JointEncoderBoard {
  public:
   virtual ~JointEncoderBoard() = default;
   virtual std::array<std::uint16_t, 6> registers() const = 0;
+  // The DH joint angles (rad) the counters were preset at: the thesis's θ40, θ50 for the coupling.
+  virtual std::array<double, 6> preset_angles() const = 0;
 };
 
 class BeltSensor {
@@ -42,6 +55,49 @@ class BeltSensor {
   virtual ~BeltSensor() = default;
   virtual std::int64_t counts() const = 0;
   virtual double resolution() const = 0;  // metres per count
+};
+
+// A part's name as a fixed-size code (no heap on the periodic path); "" when none.
+struct PartName {
+  std::array<char, 32> chars{};
+  static PartName of(std::string_view name);
+  std::string_view view() const;
+};
+
+// What the camera station's frames of one part give, and how long their analysis takes.
+struct FrameAnalysis {
+  bool found = false;  // a part was identified and located
+  // The effector's target on the part at the first frame: centroid x, y and Z_d (cell frame, m).
+  Vec3 position = Vec3::Zero();
+  std::int64_t belt_counts = 0;  // belt encoder reading at the first frame
+  double theta = 0.0;            // rad, orientation on the belt
+  double symmetry = 0.0;         // rad, orientation is reported modulo this (0: none)
+  PartName identity;             // library name, "unknown", or "ground-truth"
+  double confidence = 1.0;       // 0..1
+  vision::RefusalReason refusal = vision::RefusalReason::no_part;  // when not found
+  int frames = 1;                  // frames the part needs (each l_f of belt travel after the first)
+  std::vector<double> processing;  // s, analysis time of each frame (filled once per part)
+  double matching = 0.0;           // s, after the last frame
+};
+
+// The camera station over the belt with its detector barrier (2.1): the controller polls the
+// detector, triggers the first frame, and follows the belt travel for the next ones.
+class CameraPort {
+ public:
+  virtual ~CameraPort() = default;
+  struct DetectorEvent {
+    double time = 0.0;          // s
+    double belt_position = 0.0;  // m of belt travel at the event, as the frame trigger counts it
+  };
+  // The detector's event, on the step it happens.
+  virtual std::optional<DetectorEvent> detection() const = 0;
+  // Belt travel as the frame trigger counts it, m.
+  virtual double belt_position() const = 0;
+  // Takes the first frame of a part now; the result holds what all its frames give. Called once
+  // per part: its analysis is not on the periodic path.
+  virtual FrameAnalysis take_first_frame() = 0;
+  // The analysis's own words for its last refusal (for the summary and the log).
+  virtual std::string refusal_detail() const = 0;
 };
 
 }  // namespace workcell::plant

@@ -1,5 +1,5 @@
 #pragma once
-// PUMA 560 arms for the simulated plant. The motion controller turns each Cartesian tool setpoint
+// PUMA 560 arms for the simulated plant (built on the robot module). The motion controller turns each Cartesian tool setpoint
 // into joints with the inverse kinematics of its nominal model (`controller`), keeping the tool
 // orientation it had at reset (pointing down) and the posture chosen there, and taking the solution
 // nearest the previous joints; the physical arm (`arm`) then moves: exactly (KinematicArm) or
@@ -15,7 +15,19 @@
 #include "workcell/robot/dynamics.hpp"
 #include "workcell/robot/kinematics.hpp"
 
-namespace workcell::robot {
+namespace workcell::plant {
+
+using robot::Configuration;
+using robot::ConfigurationFilter;
+using robot::Dynamics;
+using robot::JointCounters;
+using robot::Joints;
+using robot::Kinematics;
+using robot::kJoints;
+using robot::Mat3;
+using robot::Payload;
+using robot::RobotModel;
+using robot::SingularityThresholds;
 
 struct ArmOptions {
   // Posture chosen at reset and kept. Pointing down in front of the robot, the PUMA's wrist bends
@@ -26,7 +38,7 @@ struct ArmOptions {
 
 // What both arms share: setpoint -> joint target, limits and singularity checks, joint counters
 // (when the controller model has encoders) and the trace columns.
-class PumaArm : public plant::Arm {
+class PumaArm : public Arm {
  public:
   std::string_view name() const override { return name_; }
   std::optional<std::string> reset(const Vec3& tool_position) override;
@@ -41,9 +53,9 @@ class PumaArm : public plant::Arm {
   const Kinematics& arm_kinematics() const { return arm_; }
   const Kinematics& controller_kinematics() const { return controller_; }
   // The counter board, when the controller model has encoders.
-  const JointCounters* counters() const { return counters_ ? &*counters_ : nullptr; }
+  const JointCounters* counters() const override { return counters_ ? &*counters_ : nullptr; }
   // The DH angles the counters were preset at (the thesis's theta40, theta50 for the coupling).
-  const Joints& counter_start() const { return counter_start_; }
+  Joints counter_start() const override { return counter_start_; }
 
  protected:
   PumaArm(RobotModel arm, RobotModel controller, ArmOptions options, std::string kind, bool has_torques);
@@ -130,4 +142,4 @@ class DynamicArm final : public PumaArm {
   double saturated_for_ = 0.0;
 };
 
-}  // namespace workcell::robot
+}  // namespace workcell::plant

@@ -1,4 +1,4 @@
-#include "workcell/robot/arms.hpp"
+#include "workcell/plant/puma_arm.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,13 @@
 
 #include "workcell/geometry/units.hpp"
 
-namespace workcell::robot {
+namespace workcell::plant {
+
+using robot::describe;
+using robot::DynamicsOptions;
+using robot::IkSolution;
+using robot::IkSolutions;
+using robot::Pose;
 
 namespace {
 
@@ -272,4 +278,4 @@ void DynamicArm::append_trace_values(std::vector<double>& row) const {
   row.push_back(static_cast<double>(std::count(saturated_.begin(), saturated_.end(), true)));
 }
 
-}  // namespace workcell::robot
+}  // namespace workcell::plant

@@ -4,11 +4,15 @@
 
 #include <cmath>
 
-#include "support.hpp"
-#include "workcell/robot/arms.hpp"
+#include "../robot/support.hpp"
+#include "workcell/plant/puma_arm.hpp"
 
-namespace workcell::robot {
+namespace workcell::plant {
 namespace {
+
+namespace support = robot::support;
+using robot::CounterReader;
+using robot::Pose;
 
 const Vec3 kStart(0.45, -0.15, -0.25);  // in front of the robot, below the shoulder
 
@@ -260,4 +264,4 @@ TEST(DynamicArm, NeedsTheArmsMassAndDriveData) {
 }
 
 }  // namespace
-}  // namespace workcell::robot
+}  // namespace workcell::plant

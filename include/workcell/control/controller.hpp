@@ -1,0 +1,75 @@
+#pragma once
+// The cell controller as a component of its own (chapter 3): built from its configuration and the
+// ports it talks to, it owns its tasks (vision, cycle = supervisor + path, feedback) and their
+// channels, and hands them to whatever executes them: the simulator's stepped executive or the
+// real-time runtime. Nothing here knows whether the plant behind the ports is simulated.
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "workcell/config/reader.hpp"
+#include "workcell/control/cycle_task.hpp"
+#include "workcell/control/feedback_task.hpp"
+#include "workcell/control/task.hpp"
+#include "workcell/control/vision_task.hpp"
+#include "workcell/planning/registry.hpp"
+#include "workcell/robot/model.hpp"
+
+namespace workcell::control {
+
+struct PathConfig {
+  enum class Delays { compensated, ignored };
+  const planning::PathModelType* model = &planning::path_model_types().front();
+  planning::PathSettings settings;
+  Delays delays = Delays::compensated;  // ignored: the model assumes no delays (fig. 4.18)
+};
+
+// What the controller believes and decides; the plant's truth is configured apart (sim/).
+struct ControllerConfig {
+  CycleConfig cycle;
+  PathConfig path;
+  planning::ControllerTiming timing;  // the robot motion controller's delays, as the controller knows them
+  VisionTaskConfig vision;
+  // The outer loop of chapter 5, with the counter board's description (encoders, coupling: the
+  // controller's nominal robot model) and the model its forward kinematics use.
+  std::optional<FeedbackConfig> feedback;
+  std::optional<robot::RobotModel> counter_model;
+  std::optional<robot::RobotModel> feedback_model;
+
+  // The timing the path model uses: the controller's, or zeros for the "delays ignored" controller.
+  planning::ControllerTiming model_timing() const;
+  // Every problem, keyed by the scenario key it comes from (docs/scenario.md); empty when valid.
+  std::vector<config::Issue> validate() const;
+};
+
+struct ControllerPorts {
+  plant::RobotPort& robot;
+  const plant::BeltSensor& belt;
+  plant::CameraPort& camera;
+  const plant::JointEncoderBoard* encoders = nullptr;  // needed by the feedback loop
+};
+
+class Controller {
+ public:
+  // Throws config::Error with validate()'s issues, and std::invalid_argument when the feedback
+  // loop has no encoder board.
+  Controller(const ControllerConfig& config, ControllerPorts ports);
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  // The tasks in data-flow order, with their periods.
+  std::span<const TaskSlot> tasks() const { return slots_; }
+  const ControllerConfig& config() const { return config_; }
+  const VisionTask& vision() const { return vision_; }
+  const CycleTask& cycle() const { return cycle_; }
+  const FeedbackTask* feedback() const { return feedback_ ? &*feedback_ : nullptr; }
+
+ private:
+  ControllerConfig config_;
+  VisionTask vision_;
+  CycleTask cycle_;
+  std::optional<FeedbackTask> feedback_;
+  std::vector<TaskSlot> slots_;
+};
+
+}  // namespace workcell::control

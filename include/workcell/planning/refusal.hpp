@@ -1,0 +1,23 @@
+#pragma once
+// Why a path model found no path, as a code with its numbers: the periodic path carries this, and
+// the text is made only at the edge (summary, log, CLI) by describe().
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace workcell::planning {
+
+struct Refusal {
+  enum class Code : std::uint8_t {
+    robot_slower_than_belt,      // appendix D: g < 0. values: V_r, v_c (m/s), r, g, f
+    cannot_catch_up,             // the part is past the command. values: C1 (m), V_r, v_c (m/s)
+    no_elliptical_interception,  // (4.29) has no root. values: V_r, v_c (m/s)
+    no_linearised_root,          // (4.37) has no usable root
+  };
+  Code code = Code::robot_slower_than_belt;
+  std::array<double, 5> values{};
+};
+
+std::string describe(const Refusal& refusal);
+
+}  // namespace workcell::planning

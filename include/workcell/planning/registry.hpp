@@ -1,0 +1,33 @@
+#pragma once
+// The path models a controller can be configured with, by name. A new model is one file in
+// planning/ and one line in registry.cpp.
+#include <memory>
+#include <span>
+#include <string_view>
+
+#include "workcell/planning/path_model.hpp"
+#include "workcell/planning/reduced_torque.hpp"
+
+namespace workcell::planning {
+
+// The settings every model is built from; each model reads the ones it has.
+struct PathSettings {
+  double robot_speed = 0.2;  // V_r, m/s
+  // the elliptical models
+  double lead = 0.01;  // s, m
+  EllipseSolver solver = EllipseSolver::exact;
+  int segments = 3;  // n_s of the linearised solver
+};
+
+struct PathModelType {
+  std::string_view name;          // as in scenario files: path.model
+  bool elliptical = false;        // reads lead, solver and segments
+  std::unique_ptr<PathModel> (*make)(const PathSettings& settings, const ControllerTiming& timing);
+};
+
+std::span<const PathModelType> path_model_types();
+// nullptr when there is no model of that name.
+const PathModelType* find_path_model(std::string_view name);
+std::string_view to_string(EllipseSolver solver);
+
+}  // namespace workcell::planning

@@ -1,0 +1,65 @@
+#pragma once
+// Ports for testing the controller's tasks without a plant: a robot port that records what it was
+// sent, a belt whose counts a test sets, a counter board and a camera station a test scripts.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "workcell/geometry/vector.hpp"
+#include "workcell/plant/ports.hpp"
+
+namespace test_support {
+
+class RecordingPort final : public workcell::plant::RobotPort {
+ public:
+  double quantum() const override { return 1e-5; }
+  double sample_period() const override { return 0.0288; }
+  double max_increment() const override { return 0.01; }
+  workcell::plant::AlterReply alter(const workcell::plant::AlterCounts& c) override {
+    sent.push_back(c);
+    return {};
+  }
+  bool faulted() const override { return fault; }
+  workcell::Vec3 total() const {
+    workcell::Vec3 t = workcell::Vec3::Zero();
+    for (const auto& c : sent) t += workcell::Vec3(c[0], c[1], c[2]) * quantum();
+    return t;
+  }
+  std::vector<workcell::plant::AlterCounts> sent;
+  bool fault = false;
+};
+
+class SetBelt final : public workcell::plant::BeltSensor {
+ public:
+  std::int64_t counts() const override { return count; }
+  double resolution() const override { return 1e-4; }
+  std::int64_t count = 0;
+};
+
+class SetBoard final : public workcell::plant::JointEncoderBoard {
+ public:
+  std::array<std::uint16_t, 6> registers() const override { return counts; }
+  std::array<double, 6> preset_angles() const override { return preset; }
+  std::array<std::uint16_t, 6> counts{};
+  std::array<double, 6> preset{};
+};
+
+// A camera whose detector fires when a test says, and whose analysis gives a test's observation.
+class ScriptedCamera final : public workcell::plant::CameraPort {
+ public:
+  std::optional<DetectorEvent> detection() const override { return event; }
+  double belt_position() const override { return belt; }
+  workcell::plant::FrameAnalysis take_first_frame() override {
+    ++first_frames;
+    return analysis;
+  }
+  std::string refusal_detail() const override { return "scripted"; }
+  std::optional<DetectorEvent> event;
+  double belt = 0.0;
+  workcell::plant::FrameAnalysis analysis;
+  int first_frames = 0;
+};
+
+}  // namespace test_support
