@@ -36,3 +36,26 @@ add_subdirectory(tests)
 if(WORKCELL_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The data directory (robots/, data/) is found at run time (include/workcell/config/data_directory.hpp).
+# Installed: bin/workcell finds it in ../share/workcell.
+install(TARGETS workcell RUNTIME DESTINATION bin)
+install(DIRECTORY robots data scenarios DESTINATION share/workcell)
+
+# In the build tree: every executable has a file beside it naming this source tree, its last resort.
+function(workcell_mark_build_tree directory)
+  get_property(targets DIRECTORY ${directory} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    # One file per folder: executables of one folder share it.
+    if(type STREQUAL "EXECUTABLE")
+      file(GENERATE OUTPUT $<TARGET_FILE_DIR:${target}>/workcell-data-dir.txt CONTENT "${PROJECT_SOURCE_DIR}\n")
+      break()
+    endif()
+  endforeach()
+  get_property(subdirectories DIRECTORY ${directory} PROPERTY SUBDIRECTORIES)
+  foreach(subdirectory IN LISTS subdirectories)
+    workcell_mark_build_tree(${subdirectory})
+  endforeach()
+endfunction()
+workcell_mark_build_tree(${PROJECT_SOURCE_DIR})

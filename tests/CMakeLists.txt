@@ -1,4 +1,11 @@
 include(GoogleTest)
+
+# For the tests that run the built workcell binary (tests/support/cli.hpp).
+add_library(workcell_test_support STATIC support/cli.cpp)
+target_include_directories(workcell_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(workcell_test_support PUBLIC workcell_options GTest::gtest)
+target_compile_definitions(workcell_test_support PRIVATE WORKCELL_CLI="$<TARGET_FILE:workcell>")
+add_dependencies(workcell_test_support workcell)
 add_subdirectory(config)
 add_subdirectory(robot)
 add_subdirectory(vision)

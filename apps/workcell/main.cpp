@@ -2,13 +2,21 @@
 #include <fmt/core.h>
 
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
+#include "workcell/config/data_directory.hpp"
 #include "workcell/config/reader.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"workcell: simulate, control and design a vision-guided robot cell that tracks a conveyor"};
   app.require_subcommand(1);
+  // Runs while parsing, before the sub-command's own callback loads any robot or part.
+  const auto use_data_dir = [](const std::string& dir) { workcell::config::set_data_directory_option(dir); };
+  app.add_option_function<std::string>("--data-dir", use_data_dir,
+                                       "Folder with robots/ and data/ (default: $WORKCELL_DATA_DIR, then "
+                                       "../share/workcell beside the binary)")
+      ->type_name("DIR");
   workcell::cli::register_simulate_command(app);
   workcell::cli::register_robot_command(app);
   workcell::cli::register_vision_command(app);

@@ -1,1 +1,1 @@
-workcell_module(config SOURCES reader.cpp DEPENDS fmt::fmt tomlplusplus::tomlplusplus)
+workcell_module(config SOURCES reader.cpp data_directory.cpp DEPENDS fmt::fmt tomlplusplus::tomlplusplus)

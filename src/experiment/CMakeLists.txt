@@ -1,4 +1,2 @@
 workcell_module(experiment SOURCES experiment.cpp segment_budget.cpp thesis_4_4.cpp thesis_5.cpp registry.cpp
   DEPENDS workcell_sim workcell_report workcell_planning workcell_tuning fmt::fmt nlohmann_json::nlohmann_json)
-# The thesis cell's scenario file, as robots/ and data/ are found.
-target_compile_definitions(workcell_experiment PRIVATE WORKCELL_DATA_DIR="${PROJECT_SOURCE_DIR}")

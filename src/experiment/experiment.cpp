@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "workcell/config/data_directory.hpp"
 #include "workcell/report/html.hpp"
 
 namespace workcell::experiment {
@@ -141,6 +142,16 @@ std::string to_html(const Experiment& e) {
   page.heading("Figures");
   for (const auto& f : e.figures) page.figure(f);
   return page.str();
+}
+
+std::filesystem::path shipped_scenario(std::string_view name) {
+  return config::data_directory().path / "scenarios" / (std::string(name) + ".toml");
+}
+
+std::string cell_label(const std::filesystem::path& cell) {
+  const auto relative = std::filesystem::path(cell).lexically_relative(config::data_directory().path);
+  const bool inside = !relative.empty() && *relative.begin() != "..";
+  return inside ? relative.string() : cell.string();
 }
 
 }  // namespace workcell::experiment

@@ -638,7 +638,7 @@ std::vector<std::string> notes(const sim::Scenario& s) {
   return {
       fmt::format("Cell: {} ({}): home x = {:.0f} mm, camera station x = {:.0f} mm, envelope {:.0f} to {:.0f} mm; "
                   "arm \"{}\"; V_r = {:g} mm/s unless stated.",
-                  s.name, s.source, s.controller.cycle.home.x() / mm, s.plant.camera.station_x / mm,
+                  s.name, cell_label(s.source), s.controller.cycle.home.x() / mm, s.plant.camera.station_x / mm,
                   e.upstream_limit / mm, e.downstream_limit / mm, plant::to_string(s.plant.arm.kind),
                   thesis_robot_speed),
       "MT: the minimum-time model (4.3.1). RT: the reduced-torque model (4.3.2) with the exact solver of (4.29) "
@@ -671,7 +671,7 @@ planning::EllipseProblem first_interception_problem(const sim::RunResult& run) {
 }
 
 Experiment run_thesis_4_4(const Thesis44Options& options) {
-  Runs runs(options.cell.empty() ? std::filesystem::path(WORKCELL_DATA_DIR) / "scenarios" / "thesis-cell-100.toml"
+  Runs runs(options.cell.empty() ? shipped_scenario("thesis-cell-100")
                                  : options.cell);
   Experiment e;
   e.id = "thesis-4.4";

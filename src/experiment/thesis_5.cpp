@@ -67,14 +67,14 @@ std::function<void(sim::Scenario&)> with_gains(const feedback::PidGains& g) {
 
 Experiment run_thesis_5(const Thesis5Options& options) {
   const auto cell = options.cell.empty()
-                        ? std::filesystem::path(WORKCELL_DATA_DIR) / "scenarios" / "thesis-cell-feedback.toml"
+                        ? shipped_scenario("thesis-cell-feedback")
                         : options.cell;
   Experiment ex;
   ex.id = "thesis-5";
   ex.title = "Thesis chapter 5: the overall position feedback";
   ex.notes = {fmt::format("Cell: {} with its error sources on (real τd 70 ms against 67.3 ms assumed, 0.2 % scale "
                           "error, 1 % belt regulation, ALTER quantum, nominal kinematic model, joint counters).",
-                          cell.string()),
+                          cell_label(cell)),
               "Errors are the true effector x − part x over synchronisation, after a 1.5 s settling time; offset is "
               "the mean, ripple the peak-to-peak; settling is when the error stays within 0.5 mm of the offset.",
               "The Ziegler–Nichols settings use the Ku and Pu this simulated loop has, found by `workcell tune`."};

@@ -49,7 +49,7 @@ PathStep MinimumTimeModel::step(const PathInput& in) {
     out.increment = synchronise(in, t);
     return out;
   }
-  // C[k] (4.7 with the sign of DESIGN.md erratum 1): the part's predicted position τd ahead,
+  // C[k] (4.7 with the sign of docs/errata.md item 1): the part's predicted position τd ahead,
   // where the robot will be when this increment starts to act, minus the robot's command.
   const Vec3 c = in.part + Vec3(in.belt_speed * t.preparatory_delay, 0.0, 0.0) - in.command;
   const auto sol = solve_intercept(c, in.belt_speed, config_.robot_speed);

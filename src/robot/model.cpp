@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "workcell/config/data_directory.hpp"
+
 namespace workcell::robot {
 
 Pose Pose::from_xyz_rpy(const Vec3& xyz, const Vec3& rpy) {
@@ -85,7 +87,7 @@ Joints WristCoupling::couple(const Joints& joint, const Joints& start) const {
   return encoder;
 }
 
-std::filesystem::path robots_directory() { return std::filesystem::path(WORKCELL_DATA_DIR) / "robots"; }
+std::filesystem::path robots_directory() { return config::data_directory().path / "robots"; }
 
 std::filesystem::path resolve_robot(std::string_view name_or_path, const std::filesystem::path& directory) {
   const std::filesystem::path as_path(name_or_path);

@@ -11,4 +11,3 @@ workcell_module(vision
     settings.cpp
   DEPENDS workcell_config workcell_geometry Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
     opencv_imgcodecs opencv_core)
-target_compile_definitions(workcell_vision PUBLIC WORKCELL_DATA_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "workcell/config/data_directory.hpp"
 #include "workcell/config/reader.hpp"
 
 namespace workcell::vision {
@@ -249,7 +250,7 @@ PartsLibrary PartsLibrary::from_string(std::string_view toml, const std::string&
 }
 
 std::filesystem::path PartsLibrary::default_file() {
-  return std::filesystem::path(WORKCELL_DATA_DIR) / "data" / "parts.toml";
+  return config::data_directory().path / "data" / "parts.toml";
 }
 
 std::size_t PartsLibrary::index_of(std::string_view name) const {

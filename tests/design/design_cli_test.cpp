@@ -1,54 +1,22 @@
 // `workcell design` as a user runs it.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdio>
-#include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace fs = std::filesystem;
+#include "support/cli.hpp"
+
 using ::testing::HasSubstr;
+using workcell::test::slurp;
 
 namespace {
 
-struct Outcome {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-
-class DesignCli : public ::testing::Test {
+class DesignCli : public workcell::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("workcell-design-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // stdout and stderr apart, so --json output can be parsed.
-  Outcome run(const std::string& args) const {
-    const auto err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(WORKCELL_CLI) + " " + args + " 2>" + err.string();
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    const int st = pclose(p);
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out, slurp(err)};
-  }
   static std::string cell(const std::string& name) { return std::string(WORKCELL_SOURCE_DIR) + "/cells/" + name + ".toml"; }
-  fs::path dir_;
 };
 
 }  // namespace
@@ -97,11 +65,23 @@ TEST_F(DesignCli, SweepWritesTheReportWithTheFigures) {
 TEST_F(DesignCli, MalformedCellIsRejectedWithFileLineAndKey) {
   const auto bad = dir_ / "bad.toml";
   std::string text = slurp(cell("paper-example"));
-  text.replace(text.find("speed_mm_s = 600.0"), 18, "speed_mm_s = \"fast\"");
+  const auto at = text.find("robot_speed_mm_s = 600.0");
+  text.replace(at, 24, "robot_speed_mm_s = \"fast\"");
   std::ofstream(bad) << text;
   const auto r = run("design " + bad.string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.err, HasSubstr(bad.string()));
-  EXPECT_THAT(r.err, HasSubstr("robot.speed_mm_s"));
-  EXPECT_THAT(r.err, HasSubstr(":24"));
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+  EXPECT_THAT(r.err, HasSubstr(bad.string() + ":" + std::to_string(line) + ": path.robot_speed_mm_s"));
+}
+
+TEST_F(DesignCli, AScenarioAndItsCellFileHaveTheSameDesign) {
+  const auto scenario = run("design " + std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml --json");
+  const auto file = run("design " + cell("thesis-cell") + " --json");
+  ASSERT_EQ(scenario.status, 0) << scenario.err;
+  ASSERT_EQ(file.status, 0) << file.err;
+  auto from_scenario = nlohmann::json::parse(scenario.out), from_file = nlohmann::json::parse(file.out);
+  EXPECT_EQ(from_scenario["name"], "thesis-cell-100");
+  from_scenario.erase("name");
+  from_file.erase("name");
+  EXPECT_EQ(from_scenario, from_file);
 }

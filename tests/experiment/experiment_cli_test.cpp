@@ -1,58 +1,24 @@
 // `workcell experiment` as a user runs it.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
-namespace fs = std::filesystem;
+#include "support/cli.hpp"
+
 using ::testing::HasSubstr;
+using workcell::test::slurp;
 
 namespace {
 
-struct Outcome {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-
-class ExperimentCli : public ::testing::Test {
+class ExperimentCli : public workcell::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("workcell-experiment-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // stdout and stderr apart, so --json output can be parsed.
-  Outcome run(const std::string& args) const {
-    const auto err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(WORKCELL_CLI) + " " + args + " 2>" + err.string();
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    const int st = pclose(p);
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out, slurp(err)};
-  }
   static nlohmann::json without_measured(nlohmann::json j) {
     j.erase("measured");
     return j;
   }
-
-  fs::path dir_;
 };
 
 // The whole experiment takes seconds: one test runs it twice (text, then JSON) and checks both.

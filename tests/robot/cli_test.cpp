@@ -1,13 +1,11 @@
 // `workcell robot ...` as a user runs it: JSON out, clear errors and a non-zero exit for bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/cli.hpp"
 #include "workcell/robot/dynamics.hpp"
 #include "workcell/robot/kinematics.hpp"
 
@@ -16,34 +14,18 @@ namespace {
 
 using nlohmann::json;
 
-struct Outcome {
-  int status;
-  std::string out;  // stdout
-  std::string err;
+class RobotCli : public test::CliTest {
+ protected:
+  static test::CliRun run_robot(const std::string& args) { return run("robot " + args); }
+  // The JSON printed by a command expected to succeed.
+  static json ok(const std::string& args) {
+    const auto r = run_robot(args);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+    return json::parse(r.out);
+  }
 };
 
-Outcome run(const std::string& args) {
-  const auto err_file = std::filesystem::temp_directory_path() / ("workcell-robot-cli-" + std::to_string(::getpid()));
-  const std::string cmd = std::string(WORKCELL_CLI) + " robot " + args + " 2>" + err_file.string();
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  std::ifstream e(err_file);
-  std::string err((std::istreambuf_iterator<char>(e)), {});
-  std::filesystem::remove(err_file);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out, err};
-}
-
-json ok(const std::string& args) {
-  const Outcome r = run(args);
-  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
-  return json::parse(r.out);
-}
-
-TEST(RobotCli, ForwardKinematicsAtQzIsTheLShape) {
+TEST_F(RobotCli, ForwardKinematicsAtQzIsTheLShape) {
   const json j = ok("fk --model puma560 --q-deg 0,0,0,0,0,0");
   // Upper arm a2 along x, forearm a3 further then d4 up, the shoulder offset d3 to the right.
   EXPECT_NEAR(j["position_m"][0].get<double>(), 0.4318 + 0.0203, 1e-12);
@@ -53,11 +35,13 @@ TEST(RobotCli, ForwardKinematicsAtQzIsTheLShape) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(j["rotation"][r][c].get<double>(), r == c ? 1.0 : 0.0, 1e-12);
   const json rad = ok("fk --model " + std::string(WORKCELL_SOURCE_DIR) +
                       "/robots/puma560.toml --q-rad 0,0.7853981633974483,3.141592653589793,0,0.7853981633974483,0");
-  const Vec3 qn = Kinematics(load_robot(resolve_robot("puma560"))).forward(*load_robot(resolve_robot("puma560")).pose("qn")).position;
+  const Vec3 qn = Kinematics(load_robot(resolve_robot("puma560")))
+                      .forward(*load_robot(resolve_robot("puma560")).pose("qn"))
+                      .position;
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(rad["position_m"][i].get<double>(), qn[i], 1e-12);
 }
 
-TEST(RobotCli, InverseKinematicsPrintsEveryConfigurationOrTheChosenOnes) {
+TEST_F(RobotCli, InverseKinematicsPrintsEveryConfigurationOrTheChosenOnes) {
   const std::string pose = "--position-m 0.45,-0.15,-0.25 --rpy-deg 180,0,0";
   const json all = ok("ik --model puma560-thesis " + pose);
   ASSERT_EQ(all["solutions"].size(), 8U);
@@ -77,7 +61,7 @@ TEST(RobotCli, InverseKinematicsPrintsEveryConfigurationOrTheChosenOnes) {
   EXPECT_NE(far["failure"].get<std::string>().find("out of reach"), std::string::npos);
 }
 
-TEST(RobotCli, JacobianRowsAreVelocityThenAngularVelocity) {
+TEST_F(RobotCli, JacobianRowsAreVelocityThenAngularVelocity) {
   const json j = ok("jacobian --model puma560 --q-deg 0,45,180,0,45,0");
   ASSERT_EQ(j["jacobian"].size(), 6U);
   // Joint 1 turns about +z: v = z x p with p = (0.5963, -0.15005, -0.0144).
@@ -86,7 +70,7 @@ TEST(RobotCli, JacobianRowsAreVelocityThenAngularVelocity) {
   EXPECT_NEAR(j["jacobian"][5][0].get<double>(), 1.0, 1e-12);
 }
 
-TEST(RobotCli, InverseDynamicsAndInertiaWithTheirOptions) {
+TEST_F(RobotCli, InverseDynamicsAndInertiaWithTheirOptions) {
   const RobotModel model = load_robot(resolve_robot("puma560"));
   const Joints qn = *model.pose("qn");
   const std::string at_qn = "--model puma560 --q-deg 0,45,180,0,45,0";
@@ -98,11 +82,13 @@ TEST(RobotCli, InverseDynamicsAndInertiaWithTheirOptions) {
   o.payload.mass = 2.0;
   o.motor_inertia = o.friction = false;
   const Joints qd = Joints::Constant(0.5), qdd = Joints::Constant(-2.0);
-  const json t = ok("rne " + at_qn +
-                    " --qd-rad-s 0.5,0.5,0.5,0.5,0.5,0.5 --qdd-rad-s2 -2,-2,-2,-2,-2,-2 --gravity-m-s2 1.62 --payload-kg 2"
-                    " --no-motor --no-friction");
+  const json t =
+      ok("rne " + at_qn +
+         " --qd-rad-s 0.5,0.5,0.5,0.5,0.5,0.5 --qdd-rad-s2 -2,-2,-2,-2,-2,-2 --gravity-m-s2 1.62 --payload-kg 2"
+         " --no-motor --no-friction");
   const Joints expected = Dynamics(model, o).inverse(qn, qd, qdd);
-  for (int i = 0; i < kJoints; ++i) EXPECT_NEAR(t["torque_nm"][static_cast<std::size_t>(i)].get<double>(), expected[i], 1e-9);
+  for (int i = 0; i < kJoints; ++i)
+    EXPECT_NEAR(t["torque_nm"][static_cast<std::size_t>(i)].get<double>(), expected[i], 1e-9);
   // Joint 6 turns link 6 about its own axis: Izz6 + G^2 Jm, and Izz6 alone without the motor.
   const double g6 = 76.686;
   EXPECT_NEAR(ok("inertia " + at_qn)["inertia"][5][5].get<double>(), 0.04e-3 + g6 * g6 * 33e-6, 1e-12);
@@ -110,30 +96,29 @@ TEST(RobotCli, InverseDynamicsAndInertiaWithTheirOptions) {
   const Mat6 m = Dynamics(model, o).inertia(qn);
   for (int r = 0; r < kJoints; ++r)
     for (int c = 0; c < kJoints; ++c)
-      EXPECT_NEAR(bare["inertia"][static_cast<std::size_t>(r)][static_cast<std::size_t>(c)].get<double>(), m(r, c), 1e-12);
+      EXPECT_NEAR(bare["inertia"][static_cast<std::size_t>(r)][static_cast<std::size_t>(c)].get<double>(), m(r, c),
+                  1e-12);
 }
 
-TEST(RobotCli, BadInputIsRefusedWithAClearMessage) {
-  Outcome r = run("fk --model puma560 --q-deg 1,2,3");
+TEST_F(RobotCli, BadInputIsRefusedWithAClearMessage) {
+  auto r = run_robot("fk --model puma560 --q-deg 1,2,3");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("--q-deg: expected 6"), std::string::npos) << r.err;
-  r = run("fk --model no-such-robot --q-deg 0,0,0,0,0,0");
+  r = run_robot("fk --model no-such-robot --q-deg 0,0,0,0,0,0");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no-such-robot"), std::string::npos) << r.err;
-  r = run("ik --model puma560 --position-m 0.5,0,0 --rpy-deg 0,0,0 --config lr");
+  r = run_robot("ik --model puma560 --position-m 0.5,0,0 --rpy-deg 0,0,0 --config lr");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("contradicts"), std::string::npos) << r.err;
-  r = run("rne --model puma560-thesis --q-deg 0,0,0,0,0,0 --qd-rad-s 0,0,0,0,0,0 --qdd-rad-s2 0,0,0,0,0,0");
+  r = run_robot("rne --model puma560-thesis --q-deg 0,0,0,0,0,0 --qd-rad-s 0,0,0,0,0,0 --qdd-rad-s2 0,0,0,0,0,0");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no link mass data"), std::string::npos) << r.err;
 
-  const auto bad = std::filesystem::temp_directory_path() / ("workcell-bad-robot-" + std::to_string(::getpid()) + ".toml");
-  std::ifstream in(std::string(WORKCELL_SOURCE_DIR) + "/robots/puma560.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto bad = dir_ / "bad-robot.toml";
+  std::string text = test::slurp(std::string(WORKCELL_SOURCE_DIR) + "/robots/puma560.toml");
   text.replace(text.find("a_m = 0.4318"), 12, "a_m = \"long\"");
   std::ofstream(bad) << text;
-  r = run("fk --model " + bad.string() + " --q-deg 0,0,0,0,0,0");
-  std::filesystem::remove(bad);
+  r = run_robot("fk --model " + bad.string() + " --q-deg 0,0,0,0,0,0");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(bad.string() + ":"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("joint[1].a_m"), std::string::npos) << r.err;

@@ -1,10 +1,10 @@
 #include "workcell/tuning/tuning.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
 
 using namespace workcell;
 
@@ -42,15 +42,12 @@ TEST(Tuning, TrialAndErrorHalvesTheOscillatingGain) {
   EXPECT_GE(r.chosen.td, 0.0);
 }
 
-TEST(Tuning, CliPrintsTheJsonTheIssueNames) {
-  const std::string cmd = std::string(WORKCELL_CLI) + " tune " + WORKCELL_SOURCE_DIR + "/scenarios/thesis-cell-100.toml --json";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  ASSERT_EQ(WEXITSTATUS(pclose(p)), 0) << out;
-  const auto j = nlohmann::json::parse(out);
+using TuningCli = test::CliTest;
+
+TEST_F(TuningCli, PrintsTheJsonTheIssueNames) {
+  const auto r = run(std::string("tune ") + WORKCELL_SOURCE_DIR + "/scenarios/thesis-cell-100.toml --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["ku"].is_number());
   EXPECT_TRUE(j["pu_s"].is_number());
   EXPECT_TRUE(j["pi"]["kc"].is_number());

@@ -9,5 +9,5 @@ workcell_test(vision_tests
     station_test.cpp
     settings_test.cpp
   DEPENDS workcell_vision ${OpenCV_LIBS})
-workcell_test(vision_cli_tests SOURCES cli_test.cpp DEPENDS nlohmann_json::nlohmann_json)
+workcell_test(vision_cli_tests SOURCES cli_test.cpp DEPENDS workcell_test_support nlohmann_json::nlohmann_json)
 add_dependencies(vision_cli_tests workcell)

@@ -52,7 +52,7 @@ class Conveyor {
 };
 
 // Quadrature belt encoder: an integer count of belt travel. Belt position is read from it, never
-// from integrating a speed (DESIGN.md 3).
+// from integrating a speed (docs/architecture.md).
 class BeltEncoder {
  public:
   // `true_resolution`: the belt travel one count really is (a worn wheel, belt stretch); by default

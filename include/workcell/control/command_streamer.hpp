@@ -1,6 +1,6 @@
 #pragma once
 // The controller's side of the ALTER port. It keeps the exact accumulated command the path task
-// wants and sends, every sample, the change of its rounded value (DESIGN.md erratum 10), so integer
+// wants and sends, every sample, the change of its rounded value (docs/errata.md item 8), so integer
 // truncation never accumulates. It is also the last guard before the robot: a non-finite increment
 // is never sent (the robot holds), and an increment over the port's limit is clipped, the rest
 // carried to the next samples.

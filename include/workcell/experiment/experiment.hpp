@@ -1,4 +1,6 @@
 #pragma once
+#include <filesystem>
+#include <string_view>
 // An experiment: a set of simulated runs summed up as tables (the thesis's value beside the
 // simulated one wherever the thesis gives one), figures and notes, printed as text, JSON or an
 // HTML page. Experiments are named and listed in a registry so the CLI can run any of them.
@@ -55,5 +57,10 @@ struct Entry {
 };
 const std::vector<Entry>& registry();
 const Entry* find(std::string_view id);  // nullptr when unknown
+
+// A shipped scenario (scenarios/NAME.toml in the data directory), and how a cell file is named in
+// an experiment's notes: relative to the data directory when it is one of those.
+std::filesystem::path shipped_scenario(std::string_view name);
+std::string cell_label(const std::filesystem::path& cell);
 
 }  // namespace workcell::experiment

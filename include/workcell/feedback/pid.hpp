@@ -2,7 +2,7 @@
 // The discrete velocity-form PID of the overall feedback loop (thesis 5.2.2, (5.4)–(5.7)):
 //   u[k] = u[k−1] + K1·e[k] + K2·e[k−1] + K3·e[k−2]
 //   K1 = Kc (1 + τs/Ti + Td/τs), K2 = −Kc (1 + 2Td/τs), K3 = Kc·Td/τs
-// with K1 as DESIGN.md erratum 6 corrects it ((5.7) prints τs/Td). u is a position offset (erratum 7,
+// with K1 as docs/errata.md item 10 corrects it ((5.7) prints τs/Td). u is a position offset (item 11,
 // docs/feedback.md), clamped to ±max_output: because the integral lives in u itself, clamping u is
 // the anti-windup. How fast the robot may follow u is the caller's slew limit, not the PID's: a
 // limited step inside the velocity form would lose the proportional part for good.

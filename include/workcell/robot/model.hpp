@@ -99,7 +99,7 @@ struct RobotModel {
 RobotModel load_robot(const std::filesystem::path& file);
 RobotModel parse_robot(std::string_view toml_text, const std::string& source_name);
 
-// The robots/ folder of the source tree.
+// The robots/ folder of the data directory (config::data_directory()).
 std::filesystem::path robots_directory();
 // NAME is a path to a TOML file, or the name of a file in `directory` (without ".toml").
 std::filesystem::path resolve_robot(std::string_view name_or_path, const std::filesystem::path& directory = robots_directory());

@@ -6,7 +6,7 @@
 //     rectangle are stored with the angle. Operational phase: the parameters measured on the
 //     silhouette are matched against the table (the entry with the least squared difference over
 //     the first 1 to 4 parameters wins). Fig. 2.5, which defined the parameters, is lost; they are
-//     defined anew here in its spirit (DESIGN.md erratum 8). The circumscribing rectangle is the
+//     defined anew here in its spirit (docs/errata.md, Vision; docs/vision.md). The circumscribing rectangle is the
 //     silhouette's bounding rectangle in the image axes, x0 wide and y0 high; the silhouette touches
 //     its top side x1 from the left, its left side y1 from the top, its bottom side x2 from the left
 //     and its right side y2 from the top (each the mean over the pixels in that extreme row or

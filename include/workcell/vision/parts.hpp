@@ -83,7 +83,7 @@ class PartsLibrary {
   // file, line and key of every problem.
   static PartsLibrary load(const std::filesystem::path& file);
   static PartsLibrary from_string(std::string_view toml, const std::string& source_name);
-  // data/parts.toml in the source tree.
+  // data/parts.toml in the data directory (config::data_directory()).
   static std::filesystem::path default_file();
 
   const std::vector<Part>& parts() const { return parts_; }
