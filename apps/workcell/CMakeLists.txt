@@ -6,6 +6,8 @@ add_executable(workcell
   design_command.cpp
   tune_command.cpp
   experiment_command.cpp
+  run_command.cpp
+  run_outputs.cpp
 )
 target_link_libraries(workcell PRIVATE workcell_options workcell_sim workcell_report workcell_robot workcell_vision workcell_design workcell_tuning workcell_experiment
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   workcell::cli::register_design_command(app);
   workcell::cli::register_tune_command(app);
   workcell::cli::register_experiment_command(app);
+  workcell::cli::register_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,14 +1,8 @@
 // workcell simulate SCENARIO [--set key=value]... [--out DIR]
-#include <fmt/core.h>
-
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <stdexcept>
 
 #include "commands.hpp"
-#include "workcell/report/run_report.hpp"
-#include "workcell/sim/output.hpp"
+#include "run_outputs.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 
@@ -23,39 +17,10 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
-void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-}
-
 void run_simulate(const SimulateOptions& o) {
   // Everything is checked before anything runs or is written.
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
-  const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
-  const auto run = sim::simulate(scenario);
-  std::filesystem::create_directories(dir);
-  {
-    std::ofstream trace(dir / "trace.csv", std::ios::binary);
-    sim::write_trace_csv(run.trace, trace);
-    if (!trace) throw std::runtime_error("cannot write " + (dir / "trace.csv").string());
-  }
-  const auto summary = sim::summary_json(run);
-  write_file(dir / "summary.json", summary.dump(2) + "\n");
-  if (scenario.output.html_report) write_file(dir / "report.html", report::run_report_html(run, summary));
-  if (!o.quiet) {
-    fmt::print("{}: {}{}\n", scenario.name, run.summary.status,
-               run.summary.reason.empty() ? "" : " (" + run.summary.reason + ")");
-    if (run.summary.interception_time)
-      fmt::print("  interception at t = {:.3f} s, x = {:.1f} mm; productive space {:.0f} mm\n",
-                 *run.summary.interception_time, run.summary.interception_point->x() * 1e3,
-                 *run.summary.productive_space * 1e3);
-    if (run.summary.sync_error)
-      fmt::print("  synchronisation error (x): max {:.3f} mm, rms {:.3f} mm, final {:.3f} mm\n",
-                 run.summary.sync_error->max * 1e3, run.summary.sync_error->rms * 1e3,
-                 run.summary.sync_error->final * 1e3);
-    fmt::print("  wrote {}\n", dir.string());
-  }
+  write_run_outputs(o.out.empty() ? scenario.output.directory : o.out, sim::simulate(scenario), o.quiet);
 }
 
 }  // namespace

@@ -132,103 +132,152 @@ std::string reason_text(const control::Reason& r, const Plant& plant) {
 
 }  // namespace
 
-RunResult simulate(const Scenario& s) {
-  if (auto issues = validate(s); !issues.empty()) {
-    for (auto& i : issues) i.source = s.source;
-    throw config::Error(std::move(issues));
+// The run's state between fine steps: the plant, the controller on its ports, and what the trace
+// and the summary collect.
+struct Simulation::State {
+  explicit State(const Scenario& s)
+      : scenario(s),
+        substeps(std::max<std::int64_t>(1, std::llround(s.controller.timing.sample_period / s.simulation.fine_step))),
+        dt(s.controller.timing.sample_period / static_cast<double>(substeps)),
+        plant(s),
+        controller(s.controller, plant.ports()),
+        executive(dt),
+        tau_a(plant.motion_controller.total_delay()),
+        max_ticks(static_cast<std::int64_t>(std::ceil(s.simulation.max_time / dt))) {
+    plant.view.part_theta = s.plant.workpiece.theta;
+    executive.add(controller.tasks());
+    auto& trace = result.trace;
+    trace.columns = {"belt_position_mm", "conveyor_speed_mm_s", "measured_speed_mm_s", "workpiece_x_mm",
+                     "workpiece_y_mm",   "workpiece_z_mm",      "command_x_mm",        "command_y_mm",
+                     "command_z_mm",     "effector_x_mm",       "effector_y_mm",       "effector_z_mm",
+                     "sync_error_x_mm"};
+    if (controller.feedback())
+      trace.columns.insert(trace.columns.end(), {"measured_x_mm", "feedback_error_mm", "feedback_output_mm"});
+    for (auto& c : plant.arm->trace_columns()) trace.columns.push_back(std::move(c));
+    result.scenario = s;
   }
-  RunResult result{s, {}, {}};
-  const double tau_s = s.controller.timing.sample_period;
-  const auto substeps = std::max<std::int64_t>(1, std::llround(tau_s / s.simulation.fine_step));
-  const double dt = tau_s / static_cast<double>(substeps);
 
-  Plant plant(s);
-  plant.view.part_theta = s.plant.workpiece.theta;
-  control::Controller controller(s.controller, plant.ports());
-  SteppedExecutive executive(dt);
-  executive.add(controller.tasks());
-  const auto& cycle = controller.cycle();
-  const auto* feedback = controller.feedback();
-  auto& mc = plant.motion_controller;
-  auto& conveyor = plant.conveyor;
-  const auto& arm = *plant.arm;
-
-  auto& trace = result.trace;
-  trace.columns = {"belt_position_mm", "conveyor_speed_mm_s", "measured_speed_mm_s", "workpiece_x_mm",
-                   "workpiece_y_mm",   "workpiece_z_mm",      "command_x_mm",        "command_y_mm",
-                   "command_z_mm",     "effector_x_mm",       "effector_y_mm",       "effector_z_mm",
-                   "sync_error_x_mm"};
-  if (feedback) trace.columns.insert(trace.columns.end(), {"measured_x_mm", "feedback_error_mm", "feedback_output_mm"});
-  for (auto& c : arm.trace_columns()) trace.columns.push_back(std::move(c));
-
-  const double tau_a = mc.total_delay();
+  const Scenario& scenario;
+  const std::int64_t substeps;
+  const double dt;
+  Plant plant;
+  control::Controller controller;
+  SteppedExecutive executive;
+  const double tau_a;
+  const std::int64_t max_ticks;
+  RunResult result;
   std::vector<robot::CounterRegisters> registers;  // one reading per sample, for the torques
   bool capture_seen = false;
   std::optional<double> interception_time, end_time;
   std::optional<double> last_tracking_sample;  // last sample before synchronisation proper
-  std::optional<double> sync_start;             // the effector reaches the first synchronisation command
+  std::optional<double> sync_start;            // the effector reaches the first synchronisation command
   std::optional<Vec3> sync_start_point;
-  auto& sum = result.summary;
-  const auto max_ticks = static_cast<std::int64_t>(std::ceil(s.simulation.max_time / dt));
-  for (std::int64_t i = 0; i <= max_ticks; ++i) {
-    const double t = static_cast<double>(i) * dt;
-    plant.observe(t);
-    const bool sample = i % substeps == 0;
-    if (sample) mc.begin_sample(i / substeps);
-    executive.tick(i);
-    if (controller.vision().frames() > 0 && !capture_seen) {
-      capture_seen = true;
-      sum.true_target_at_capture = plant.view.part_target;
-    }
+  std::int64_t next_tick = 0;
+  bool over = false;
+};
 
-    const Vec3 effector = arm.tool_position();
-    const auto& ev = cycle.events();
-    if (ev.interception_command_time && !interception_time && t >= *ev.interception_command_time + tau_a - 1e-12) {
-      interception_time = t;
-      sum.interception_point = effector;
-    }
-    if (sync_start && !sync_start_point && t >= *sync_start - 1e-12) sync_start_point = effector;
-    if (sample) {
-      const auto st = cycle.status().latest()->value;
-      if (st.phase == control::CyclePhase::intercept || st.phase == control::CyclePhase::transition)
-        last_tracking_sample = t;
-      if (st.phase == control::CyclePhase::synchronise && last_tracking_sample && !sync_start)
-        sync_start = *last_tracking_sample + tau_a;
-      const Vec3 target = plant.part.target(conveyor.position());
-      Trace::Row row{t, control::to_string(st.phase), {}};
-      row.values = {conveyor.position() * 1e3, conveyor.speed() * 1e3, st.belt_speed * 1e3,
-                    target.x() * 1e3,          target.y() * 1e3,       target.z() * 1e3,
-                    st.command.x() * 1e3,      st.command.y() * 1e3,   st.command.z() * 1e3,
-                    effector.x() * 1e3,        effector.y() * 1e3,     effector.z() * 1e3,
-                    (effector.x() - target.x()) * 1e3};
-      if (feedback) {
-        const auto f = feedback->output().latest();
-        row.values.push_back(f ? f->value.actual.x() * 1e3 : 0.0);
-        row.values.push_back(f && f->value.active ? f->value.error * 1e3 : 0.0);
-        row.values.push_back(f && f->value.active ? f->value.output * 1e3 : 0.0);
-      }
-      arm.append_trace_values(row.values);
-      trace.rows.push_back(std::move(row));
-      if (const auto* counters = arm.counters()) registers.push_back(counters->registers());
-
-      // Run on until the robot has come to rest after the cycle ended (τa plus two samples).
-      const auto phase = cycle.phase();
-      const bool over = phase == control::CyclePhase::done || phase == control::CyclePhase::refused ||
-                        phase == control::CyclePhase::aborted;
-      if (over && !end_time) end_time = t;
-      const double rest = phase == control::CyclePhase::refused ? 1.0 : tau_a + 2 * tau_s;
-      if (end_time && t >= *end_time + rest) break;
-    }
-    conveyor.advance(t + dt);
-    plant.arm->step(mc.setpoint(t + dt), dt);
+Simulation::Simulation(const Scenario& s) {
+  if (auto issues = validate(s); !issues.empty()) {
+    for (auto& i : issues) i.source = s.source;
+    throw config::Error(std::move(issues));
   }
+  state_ = std::make_unique<State>(s);
+}
 
+Simulation::~Simulation() = default;
+
+const control::Controller& Simulation::controller() const { return state_->controller; }
+std::span<const control::TaskSlot> Simulation::tasks() const { return state_->controller.tasks(); }
+double Simulation::fine_step() const { return state_->dt; }
+std::int64_t Simulation::samples_per_tick_period() const { return state_->substeps; }
+
+void Simulation::sense(std::int64_t tick) {
+  auto& st = *state_;
+  st.plant.observe(static_cast<double>(tick) * st.dt);
+  if (tick % st.substeps == 0) st.plant.motion_controller.begin_sample(tick / st.substeps);
+}
+
+bool Simulation::settle(std::int64_t tick) {
+  auto& st = *state_;
+  const double t = static_cast<double>(tick) * st.dt;
+  auto& plant = st.plant;
+  const auto& cycle = st.controller.cycle();
+  auto& sum = st.result.summary;
+  if (st.controller.vision().frames() > 0 && !st.capture_seen) {
+    st.capture_seen = true;
+    sum.true_target_at_capture = plant.view.part_target;
+  }
+  const auto& arm = *plant.arm;
+  const auto& conveyor = plant.conveyor;
+  const Vec3 effector = arm.tool_position();
+  const auto& ev = cycle.events();
+  if (ev.interception_command_time && !st.interception_time &&
+      t >= *ev.interception_command_time + st.tau_a - 1e-12) {
+    st.interception_time = t;
+    sum.interception_point = effector;
+  }
+  if (st.sync_start && !st.sync_start_point && t >= *st.sync_start - 1e-12) st.sync_start_point = effector;
+  if (tick % st.substeps == 0) {
+    const auto status = cycle.status().latest()->value;
+    if (status.phase == control::CyclePhase::intercept || status.phase == control::CyclePhase::transition)
+      st.last_tracking_sample = t;
+    if (status.phase == control::CyclePhase::synchronise && st.last_tracking_sample && !st.sync_start)
+      st.sync_start = *st.last_tracking_sample + st.tau_a;
+    const Vec3 target = plant.part.target(conveyor.position());
+    Trace::Row row{t, control::to_string(status.phase), {}};
+    row.values = {conveyor.position() * 1e3, conveyor.speed() * 1e3, status.belt_speed * 1e3,
+                  target.x() * 1e3,          target.y() * 1e3,       target.z() * 1e3,
+                  status.command.x() * 1e3,  status.command.y() * 1e3, status.command.z() * 1e3,
+                  effector.x() * 1e3,        effector.y() * 1e3,     effector.z() * 1e3,
+                  (effector.x() - target.x()) * 1e3};
+    if (const auto* feedback = st.controller.feedback()) {
+      const auto f = feedback->output().latest();
+      row.values.push_back(f ? f->value.actual.x() * 1e3 : 0.0);
+      row.values.push_back(f && f->value.active ? f->value.error * 1e3 : 0.0);
+      row.values.push_back(f && f->value.active ? f->value.output * 1e3 : 0.0);
+    }
+    arm.append_trace_values(row.values);
+    st.result.trace.rows.push_back(std::move(row));
+    if (const auto* counters = arm.counters()) st.registers.push_back(counters->registers());
+
+    // Run on until the robot has come to rest after the cycle ended (τa plus two samples).
+    const auto phase = cycle.phase();
+    const bool ended = phase == control::CyclePhase::done || phase == control::CyclePhase::refused ||
+                       phase == control::CyclePhase::aborted;
+    if (ended && !st.end_time) st.end_time = t;
+    const double rest =
+        phase == control::CyclePhase::refused ? 1.0 : st.tau_a + 2 * st.scenario.controller.timing.sample_period;
+    if (st.end_time && t >= *st.end_time + rest) return !(st.over = true);
+  }
+  plant.conveyor.advance(t + st.dt);
+  plant.arm->step(plant.motion_controller.setpoint(t + st.dt), st.dt);
+  if (tick >= st.max_ticks) st.over = true;
+  return !st.over;
+}
+
+bool Simulation::step() {
+  auto& st = *state_;
+  if (st.over) return false;
+  const auto tick = st.next_tick++;
+  sense(tick);
+  st.executive.tick(tick);
+  return settle(tick);
+}
+
+RunResult Simulation::finish() {
+  auto& st = *state_;
+  const auto& s = st.scenario;
+  const auto& cycle = st.controller.cycle();
+  const auto& plant = st.plant;
+  const auto& arm = *plant.arm;
+  auto& sum = st.result.summary;
+  auto& trace = st.result.trace;
   const auto& ev = cycle.events();
   sum.model = std::string(cycle.model().name());
   sum.model_parameters = cycle.model().parameters();
   sum.settling_time = s.output.settling_time;
-  sum.fine_step = dt;
-  sum.frames = controller.vision().frames();
+  sum.fine_step = st.dt;
+  sum.frames = st.controller.vision().frames();
   const auto& camera = s.plant.camera;
   sum.frame_time_left = s.plant.conveyor.nominal_speed > 0
                             ? camera.frame_length / s.plant.conveyor.nominal_speed - camera.transfer_overhead
@@ -238,19 +287,19 @@ RunResult simulate(const Scenario& s) {
   sum.observation_time = ev.observation_time;
   sum.departure_time = ev.track_start_time;
   sum.observation = cycle.observation();
-  if (interception_time) sum.interception_time = interception_time;
-  if (sync_start_point) {
-    sum.sync_start_time = sync_start;
+  if (st.interception_time) sum.interception_time = st.interception_time;
+  if (st.sync_start_point) {
+    sum.sync_start_time = st.sync_start;
     // (4.58), (4.59): the work is done from where synchronisation starts (B for MT, C for RT)
     // to the downstream limit.
-    sum.productive_space = s.controller.cycle.envelope.downstream_limit - sync_start_point->x();
+    sum.productive_space = s.controller.cycle.envelope.downstream_limit - st.sync_start_point->x();
     const auto stats = error_stats(trace, *sum.sync_start_time + s.output.settling_time);
     if (stats.samples > 0) sum.sync_error = stats;
   }
   if (sum.sync_start_time && ev.return_time)
     sum.sync_end_time = *ev.return_time + s.plant.motion_controller.preparatory_delay;
-  if (arm.counters()) sum.torques = thesis_torques(s, arm, registers, trace, sum);
-  if (ev.detect_time && ev.done_time) sum.cycle_time = *ev.done_time + tau_a - *ev.detect_time;
+  if (arm.counters()) sum.torques = thesis_torques(s, arm, st.registers, trace, sum);
+  if (ev.detect_time && ev.done_time) sum.cycle_time = *ev.done_time + st.tau_a - *ev.detect_time;
 
   if (ev.fault) {
     sum.status = "fault";
@@ -268,7 +317,14 @@ RunResult simulate(const Scenario& s) {
     sum.reason = fmt::format("the cycle had not ended after max_time_s = {} s (phase: {})", s.simulation.max_time,
                              control::to_string(cycle.phase()));
   }
-  return result;
+  return std::move(st.result);
+}
+
+RunResult simulate(const Scenario& s) {
+  Simulation run(s);
+  while (run.step()) {
+  }
+  return run.finish();
 }
 
 }  // namespace workcell::sim

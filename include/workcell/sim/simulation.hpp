@@ -3,10 +3,14 @@
 // detector, camera timing, the robot's motion controller and arm) stepped on a fine time step
 // that divides τs exactly, and the controller's tasks released by the executive on that clock.
 #include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "workcell/control/controller.hpp"
 #include "workcell/control/observation.hpp"
 #include "workcell/sim/scenario.hpp"
 
@@ -69,6 +73,37 @@ struct RunResult {
   Scenario scenario;
   Trace trace;
   Summary summary;
+};
+
+// A run step by step: the simulated plant with the controller on its ports. simulate() steps it on
+// the stepped executive; the real-time runner (`workcell run`) releases the controller's tasks on
+// its own threads between sense() and settle().
+class Simulation {
+ public:
+  // Throws config::Error when the scenario's structs do not validate.
+  explicit Simulation(const Scenario& scenario);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // One fine step with the stepped executive; false once the run is over.
+  bool step();
+  // The halves of a fine step around the controller's releases: the plant sets what the sensors
+  // see (and opens the ALTER sample every τs); then records the trace and advances. settle()
+  // returns false once the run is over.
+  void sense(std::int64_t tick);
+  bool settle(std::int64_t tick);
+  // The summary; the run is over.
+  RunResult finish();
+
+  const control::Controller& controller() const;
+  std::span<const control::TaskSlot> tasks() const;
+  double fine_step() const;                      // s, the plant's tick
+  std::int64_t samples_per_tick_period() const;  // fine steps per τs
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 RunResult simulate(const Scenario& scenario);

@@ -1,0 +1,15 @@
+#pragma once
+// What simulate and run write: trace.csv, summary.json and report.html in the output directory,
+// and the line or two they print.
+#include <filesystem>
+#include <string>
+
+#include "workcell/sim/simulation.hpp"
+
+namespace workcell::cli {
+
+void write_file(const std::filesystem::path& path, const std::string& text);
+// Writes the run's files into `dir` (created) and, unless quiet, prints its outcome.
+void write_run_outputs(const std::filesystem::path& dir, const sim::RunResult& run, bool quiet);
+
+}  // namespace workcell::cli
