@@ -1,4 +1,4 @@
-// workcell run SCENARIO [--set key=value]... [--out DIR] [--fifo-priority N] [--cpu N]... [--stats]
+// workcell run SCENARIO [--set key=value]... [--out DIR] [--fifo-priority N] [--cpu N]... [--lock-memory] [--stats]
 #include <fmt/core.h>
 
 #include <memory>
@@ -19,6 +19,7 @@ struct RunOptions {
   std::string out;
   std::optional<int> fifo_priority;
   std::vector<int> cpus;
+  bool lock_memory = false;
   bool stats = false;
   bool quiet = false;
 };
@@ -44,6 +45,7 @@ void run_realtime(const RunOptions& o) {
   sim::RealtimeOptions options;
   options.fifo_priority = o.fifo_priority;
   options.cpus = o.cpus;
+  options.lock_memory = o.lock_memory;
   const auto result = sim::run_realtime(scenario, options);
   write_run_outputs(dir, result.run, o.quiet);
   write_file(dir / "runtime.json", runtime::to_json(result.runtime).dump(2) + "\n");
@@ -65,6 +67,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--fifo-priority", opts->fifo_priority, "SCHED_FIFO priority 1-99 (where permitted)")
       ->check(CLI::Range(1, 99));
   cmd->add_option("--cpu", opts->cpus, "Pin the cell thread to this CPU (repeatable)");
+  cmd->add_flag("--lock-memory", opts->lock_memory, "Lock the process's memory (mlockall, where permitted)");
   cmd->add_flag("--stats", opts->stats, "Print the per-task statistics of runtime.json");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
   cmd->callback([opts] { run_realtime(*opts); });

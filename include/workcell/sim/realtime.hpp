@@ -15,7 +15,7 @@ namespace workcell::sim {
 struct RealtimeOptions {
   std::optional<int> fifo_priority;  // SCHED_FIFO 1..99 where permitted
   std::vector<int> cpus;             // affinity
-  bool lock_memory = true;           // mlockall where permitted
+  bool lock_memory = false;          // mlockall where permitted (never under a sanitizer: its shadow memory)
   runtime::OverrunPolicy overrun{3, 16, runtime::OverrunAction::warn};
 };
 
