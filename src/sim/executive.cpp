@@ -15,8 +15,13 @@ void SteppedExecutive::add(std::span<const control::TaskSlot> slots) {
 
 void SteppedExecutive::tick(std::int64_t tick) {
   const double now = static_cast<double>(tick) * tick_;
-  for (auto& e : entries_)
-    if (tick % e.period_ticks == 0) e.task->step({e.releases++, now, now});
+  for (auto& e : entries_) {
+    if (tick % e.period_ticks != 0) continue;
+    const control::Release release{e.releases++, now, now};
+    if (observer_) observer_->before(*e.task, release);
+    e.task->step(release);
+    if (observer_) observer_->after(*e.task, release);
+  }
 }
 
 }  // namespace workcell::sim

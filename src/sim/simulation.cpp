@@ -157,7 +157,7 @@ struct Simulation::State {
     result.scenario = s;
   }
 
-  const Scenario& scenario;
+  const Scenario scenario;  // a copy: the run may outlive the caller's
   const std::int64_t substeps;
   const double dt;
   Plant plant;

@@ -9,6 +9,8 @@
 
 #include "workcell/geometry/vector.hpp"
 #include "workcell/plant/ports.hpp"
+#include "workcell/robot/counters.hpp"
+#include "workcell/robot/model.hpp"
 
 namespace test_support {
 
@@ -38,10 +40,33 @@ class SetBelt final : public workcell::plant::BeltSensor {
   std::int64_t count = 0;
 };
 
+// The counter registers with the arm at joint coordinates `q`, the counters having been preset at
+// the DH angles `preset`: what the plant's arm does (the wrist coupling of appendix H turns the
+// joint-5 and joint-6 encoders too).
+inline workcell::robot::CounterRegisters registers_at(const workcell::robot::RobotModel& model,
+                                                      const workcell::robot::Joints& q,
+                                                      const workcell::robot::Joints& preset) {
+  workcell::robot::JointCounters counters(model.encoders.value());
+  counters.preset(preset);
+  const workcell::robot::Joints theta = model.dh_angles(q);
+  counters.follow(model.coupling ? model.coupling->couple(theta, preset) : theta);
+  return counters.registers();
+}
+
 class SetBoard final : public workcell::plant::JointEncoderBoard {
  public:
   std::array<std::uint16_t, 6> registers() const override { return counts; }
   std::array<double, 6> preset_angles() const override { return preset; }
+  // Preset at the posture q0 (joint coordinates) and reading it.
+  void preset_at(const workcell::robot::RobotModel& model, const workcell::robot::Joints& q0) {
+    const workcell::robot::Joints theta0 = model.dh_angles(q0);
+    for (int j = 0; j < 6; ++j) preset[static_cast<std::size_t>(j)] = theta0[j];
+    counts = registers_at(model, q0, theta0);
+  }
+  // The arm moved to q since the preset.
+  void move_to(const workcell::robot::RobotModel& model, const workcell::robot::Joints& q) {
+    counts = registers_at(model, q, workcell::robot::Joints(preset.data()));
+  }
   std::array<std::uint16_t, 6> counts{};
   std::array<double, 6> preset{};
 };

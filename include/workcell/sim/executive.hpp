@@ -10,6 +10,15 @@
 
 namespace workcell::sim {
 
+// Told of every release, just before and just after the task's step (tests: allocation counting,
+// tracing). Called on the periodic path: an observer must not allocate or throw.
+class ExecutiveObserver {
+ public:
+  virtual ~ExecutiveObserver() = default;
+  virtual void before(const control::Task& task, const control::Release& release) = 0;
+  virtual void after(const control::Task& task, const control::Release& release) = 0;
+};
+
 class SteppedExecutive {
  public:
   explicit SteppedExecutive(double tick) : tick_(tick) {}
@@ -18,6 +27,8 @@ class SteppedExecutive {
   void add(std::span<const control::TaskSlot> slots);
   void tick(std::int64_t tick);
   double tick_length() const { return tick_; }
+  // nullptr (the default): no observer. The observer must outlive the executive's ticks.
+  void set_observer(ExecutiveObserver* observer) { observer_ = observer; }
 
  private:
   struct Entry {
@@ -27,6 +38,7 @@ class SteppedExecutive {
   };
   double tick_;
   std::vector<Entry> entries_;
+  ExecutiveObserver* observer_ = nullptr;
 };
 
 }  // namespace workcell::sim
