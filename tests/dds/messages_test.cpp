@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "workcell/dds/messages.hpp"
+
+using namespace workcell;
+using control::CyclePhase;
+using control::Stamped;
+
+TEST(DdsMessages, FeedbackSampleSurvivesTheRoundTrip) {
+  Stamped<control::FeedbackSample> s;
+  s.value.measured_at = 1.25;
+  s.value.error = -3e-4;
+  s.value.output = 7e-5;
+  s.value.actual = Vec3(0.1, -0.2, 0.3);
+  s.value.active = true;
+  s.time = 1.5;
+  s.sequence = 42;
+  const workcell_dds_FeedbackSampleMsg m = dds::to_message(s);
+  EXPECT_EQ(m.sequence_number, 42u);
+  EXPECT_EQ(m.actual.y, -0.2);
+  Stamped<control::FeedbackSample> back;
+  ASSERT_TRUE(dds::from_message(m, back));
+  EXPECT_EQ(back.time, 1.5);
+  EXPECT_EQ(back.sequence, 42u);
+  EXPECT_EQ(back.value.measured_at, 1.25);
+  EXPECT_EQ(back.value.error, -3e-4);
+  EXPECT_EQ(back.value.output, 7e-5);
+  EXPECT_EQ(back.value.actual, Vec3(0.1, -0.2, 0.3));
+  EXPECT_TRUE(back.value.active);
+}
+
+TEST(DdsMessages, CycleStatusCarriesThePartOnlyWhenKnown) {
+  Stamped<control::CycleStatus> s;
+  s.value.phase = CyclePhase::synchronise;
+  s.value.command = Vec3(0.4, 0.0, -0.1);
+  s.value.part = Vec3(0.2, 0.05, 0.0);
+  s.value.belt_speed = 0.125;
+  s.time = 2.0;
+  s.sequence = 7;
+  workcell_dds_CycleStatusMsg m = dds::to_message(s);
+  EXPECT_EQ(m.phase, static_cast<std::int32_t>(CyclePhase::synchronise));
+  EXPECT_TRUE(m.has_part);
+  Stamped<control::CycleStatus> back;
+  ASSERT_TRUE(dds::from_message(m, back));
+  EXPECT_EQ(back.value.phase, CyclePhase::synchronise);
+  EXPECT_EQ(back.value.command, Vec3(0.4, 0.0, -0.1));
+  ASSERT_TRUE(back.value.part);
+  EXPECT_EQ(*back.value.part, Vec3(0.2, 0.05, 0.0));
+  EXPECT_EQ(back.value.belt_speed, 0.125);
+  EXPECT_EQ(back.sequence, 7u);
+
+  s.value.part.reset();
+  m = dds::to_message(s);
+  EXPECT_FALSE(m.has_part);
+  ASSERT_TRUE(dds::from_message(m, back));  // `back` had a part: it must be cleared
+  EXPECT_FALSE(back.value.part);
+}
+
+TEST(DdsMessages, RejectsAPhaseThatDoesNotExist) {
+  Stamped<control::CycleStatus> s;
+  s.value.phase = CyclePhase::aborted;
+  workcell_dds_CycleStatusMsg m = dds::to_message(s);
+  Stamped<control::CycleStatus> back;
+  EXPECT_TRUE(dds::from_message(m, back));
+  m.phase = static_cast<std::int32_t>(CyclePhase::aborted) + 1;
+  back.sequence = 99;
+  EXPECT_FALSE(dds::from_message(m, back));
+  EXPECT_EQ(back.sequence, 99u);  // untouched
+  m.phase = -1;
+  EXPECT_FALSE(dds::from_message(m, back));
+}
