@@ -12,6 +12,7 @@ endif()
 option(WORKCELL_WERROR "Treat compiler warnings as errors" OFF)
 option(WORKCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WORKCELL_BENCHMARKS "Build the benchmarks" ON)
+option(WORKCELL_FUZZ "Build the link decoder's fuzzer (clang only) and its corpus generator (scripts/fuzz)" OFF)
 
 include(cmake/Warnings.cmake)
 
@@ -59,3 +60,7 @@ function(workcell_mark_build_tree directory)
   endforeach()
 endfunction()
 workcell_mark_build_tree(${PROJECT_SOURCE_DIR})
+
+if(WORKCELL_FUZZ)
+  add_subdirectory(fuzz)
+endif()

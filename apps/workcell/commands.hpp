@@ -11,5 +11,6 @@ void register_design_command(CLI::App& app);
 void register_tune_command(CLI::App& app);
 void register_experiment_command(CLI::App& app);
 void register_run_command(CLI::App& app);
+void register_cell_command(CLI::App& app);
 
 }  // namespace workcell::cli

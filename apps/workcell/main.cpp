@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   workcell::cli::register_tune_command(app);
   workcell::cli::register_experiment_command(app);
   workcell::cli::register_run_command(app);
+  workcell::cli::register_cell_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,14 @@
 // workcell run SCENARIO [--set key=value]... [--out DIR] [--fifo-priority N] [--cpu N]... [--lock-memory] [--stats]
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "run_outputs.hpp"
+#include "workcell/remote/remote_controller.hpp"
 #include "workcell/runtime/runtime.hpp"
 #include "workcell/sim/realtime.hpp"
 #include "workcell/sim/scenario.hpp"
@@ -17,6 +21,7 @@ struct RunOptions {
   std::string scenario;
   std::vector<std::string> overrides;
   std::string out;
+  std::string cell;
   std::optional<int> fifo_priority;
   std::vector<int> cpus;
   bool lock_memory = false;
@@ -39,9 +44,39 @@ void print_stats(const runtime::RunSnapshot& rt) {
   }
 }
 
+// p50, p99 and max of a sample, µs.
+nlohmann::ordered_json percentiles(std::vector<double> us) {
+  if (us.empty()) return nullptr;
+  std::sort(us.begin(), us.end());
+  const auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
+  return {{"count", us.size()}, {"p50_us", at(0.5)}, {"p99_us", at(0.99)}, {"max_us", us.back()}};
+}
+
+void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir) {
+  remote::RemoteOptions options;
+  options.cell = link::LoopbackAddress::parse(o.cell);
+  const auto result = remote::run_against_cell(scenario, options);
+  write_run_outputs(dir, result.run, o.quiet);
+  const auto& c = result.counters;
+  nlohmann::ordered_json j;
+  j["format"] = "workcell-runtime-1";
+  j["mode"] = "cell link";
+  j["cell"] = o.cell;
+  j["robot_states"] = result.states;
+  j["commands"] = result.commands;
+  j["state_to_command"] = percentiles(result.state_to_command_us);
+  j["link"] = {{"received", c.received},         {"accepted", c.accepted},   {"malformed", c.malformed},
+               {"bad_checksum", c.bad_checksum}, {"wrong_version", c.wrong_version}, {"duplicate", c.duplicate},
+               {"out_of_order", c.out_of_order}, {"late", c.late},           {"foreign", c.foreign}};
+  j["link_lost"] = result.link_lost ? nlohmann::ordered_json(*result.link_lost) : nlohmann::ordered_json(nullptr);
+  write_file(dir / "runtime.json", j.dump(2) + "\n");
+  if (!o.quiet && o.stats) fmt::print("  state to command: {}\n", j["state_to_command"].dump());
+}
+
 void run_realtime(const RunOptions& o) {
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
   const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
+  if (!o.cell.empty()) return run_against_cell(o, scenario, dir);
   sim::RealtimeOptions options;
   options.fifo_priority = o.fifo_priority;
   options.cpus = o.cpus;
@@ -60,10 +95,12 @@ void run_realtime(const RunOptions& o) {
 void register_run_command(CLI::App& app) {
   auto opts = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand(
-      "run", "Run the controller in real time against the simulated cell stepped in real time in this process");
+      "run", "Run the controller in real time: against a cell emulator (--cell), or by default against the simulated "
+             "cell stepped in real time in this process");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--set", opts->overrides, "Override a scenario key")->take_all();
   cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
+  cmd->add_option("--cell", opts->cell, "127.0.0.1:PORT of a cell emulator (workcell cell serve) to run against");
   cmd->add_option("--fifo-priority", opts->fifo_priority, "SCHED_FIFO priority 1-99 (where permitted)")
       ->check(CLI::Range(1, 99));
   cmd->add_option("--cpu", opts->cpus, "Pin the cell thread to this CPU (repeatable)");

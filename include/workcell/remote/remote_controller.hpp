@@ -1,0 +1,36 @@
+#pragma once
+// The controller of a scenario against a cell behind the links (`workcell run --cell`): its tasks
+// are released by what arrives — the vision task on every sensor state, the cycle task (and the
+// feedback task at its period) on every robot state, whose command goes back at once. It records
+// the same trace and summary as simulate (from the emulator's truth, when it sends it) and aborts
+// safely when the link is lost.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "workcell/link/sequence.hpp"
+#include "workcell/link/udp.hpp"
+#include "workcell/sim/simulation.hpp"
+
+namespace workcell::remote {
+
+struct RemoteOptions {
+  link::LoopbackAddress cell;
+  std::chrono::milliseconds connect_timeout{10'000};
+  std::uint16_t link_loss_periods = 4;  // robot periods without a state: the link is lost
+};
+
+struct RemoteRun {
+  sim::RunResult run;
+  link::LinkCounters counters;  // of every datagram from the cell
+  std::uint64_t states = 0, commands = 0;
+  std::vector<double> state_to_command_us;  // per robot state: its arrival to the command on the wire
+  std::optional<std::string> link_lost;     // why the run ended early
+};
+
+// Throws std::runtime_error when the cell does not answer within connect_timeout.
+RemoteRun run_against_cell(const sim::Scenario& scenario, const RemoteOptions& options);
+
+}  // namespace workcell::remote
