@@ -42,8 +42,10 @@ void serve(const ServeOptions& o) {
              c.received, c.accepted, c.malformed, c.bad_checksum, c.wrong_version, c.duplicate, c.out_of_order, c.late,
              c.foreign);
   if (report.command_timeout)
-    fmt::print("  robot stopped at t = {:.3f} s: no valid command for {} periods; it held its position\n",
-               *report.timeout_time, o.command_timeout_periods);
+    fmt::print("  robot stopped in period {} (t = {:.3f} s), the last command applied in period {}: no valid command "
+               "for {} periods; it held its position\n",
+               *report.stop_period, *report.timeout_time, report.last_command_period.value_or(0),
+               o.command_timeout_periods);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string out;
   std::string cell;
+  std::uint32_t chaos_packets = 0;
   std::optional<int> fifo_priority;
   std::vector<int> cpus;
   bool lock_memory = false;
@@ -55,6 +56,7 @@ nlohmann::ordered_json percentiles(std::vector<double> us) {
 void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir) {
   remote::RemoteOptions options;
   options.cell = link::LoopbackAddress::parse(o.cell);
+  options.chaos_packets = o.chaos_packets;
   const auto result = remote::run_against_cell(scenario, options);
   write_run_outputs(dir, result.run, o.quiet);
   const auto& c = result.counters;
@@ -64,6 +66,7 @@ void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const 
   j["cell"] = o.cell;
   j["robot_states"] = result.states;
   j["commands"] = result.commands;
+  j["chaos_packets"] = result.chaos_packets;
   j["state_to_command"] = percentiles(result.state_to_command_us);
   j["link"] = {{"received", c.received},         {"accepted", c.accepted},   {"malformed", c.malformed},
                {"bad_checksum", c.bad_checksum}, {"wrong_version", c.wrong_version}, {"duplicate", c.duplicate},
@@ -101,6 +104,9 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("--set", opts->overrides, "Override a scenario key")->take_all();
   cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
   cmd->add_option("--cell", opts->cell, "127.0.0.1:PORT of a cell emulator (workcell cell serve) to run against");
+  cmd->add_option("--chaos-packets", opts->chaos_packets,
+                  "With --cell: also send this many bad packets (replayed, reordered, corrupted, truncated, other "
+                  "version) beside the commands, to test the cell's guard");
   cmd->add_option("--fifo-priority", opts->fifo_priority, "SCHED_FIFO priority 1-99 (where permitted)")
       ->check(CLI::Range(1, 99));
   cmd->add_option("--cpu", opts->cpus, "Pin the cell thread to this CPU (repeatable)");

@@ -87,6 +87,7 @@ class EmulatedCell final : public control::Task {
       return;
     }
     ++report_.commands_applied;
+    report_.last_command_period = open_period_;
     last_result_ = link::CommandResult::applied;
     periods_without_command_ = 0;
   }
@@ -132,10 +133,12 @@ class EmulatedCell final : public control::Task {
         stopped_ = true;
         report_.command_timeout = true;
         report_.timeout_time = t;
+        report_.stop_period = static_cast<std::uint64_t>(k);
         ended_at_ = t;
       }
     }
     commanded_ = false;
+    open_period_ = static_cast<std::uint64_t>(k);
     plant_.motion_controller().begin_sample(k);
     link::RobotState state;
     state.cycle = static_cast<std::uint64_t>(k);
@@ -171,6 +174,7 @@ class EmulatedCell final : public control::Task {
   plant::CameraPort::DetectorEvent detection_;
   std::int64_t detection_counts_ = 0;
   std::uint32_t open_state_sequence_ = 0;
+  std::uint64_t open_period_ = 0;
   bool commanded_ = false;
   bool stopped_ = false;
   std::uint16_t periods_without_command_ = 0;

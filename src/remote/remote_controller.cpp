@@ -58,6 +58,56 @@ class Releases {
   std::int64_t vision_index_ = 0, cycle_index_ = 0;
 };
 
+// Bad packets beside the commands, in turn: a replay of the last command, an older command sent
+// again (reordered or late), a corrupted copy, a truncated one, one of another protocol version.
+class Chaos {
+ public:
+  Chaos(link::UdpEndpoint& endpoint, link::LoopbackAddress cell, std::uint32_t budget)
+      : endpoint_(endpoint), cell_(cell), budget_(budget) {}
+  std::uint32_t sent() const { return sent_; }
+
+  // After each command: its packet as it went (same stamp), and a burst of bad ones.
+  void after(const link::RobotCommand& command, std::uint32_t sequence, std::uint32_t echo) {
+    std::array<std::byte, link::kMaxPacketBytes> packet{};
+    const auto n = link::encode(link::Stamp{sequence, 0, echo}, command, packet);
+    if (n == 0) return;
+    const auto bytes = std::span<std::byte>(packet).first(n);
+    for (int i = 0; i < kPerCommand && sent_ < budget_; ++i) {
+      std::array<std::byte, link::kMaxPacketBytes> bad{};
+      std::copy(bytes.begin(), bytes.end(), bad.begin());
+      std::size_t size = n;
+      switch ((sent_ + static_cast<std::uint32_t>(i)) % 5) {
+        case 0: break;  // replayed: a duplicate
+        case 1:         // an older command again: out of order or late
+          if (!older_) continue;
+          std::copy(older_->begin(), older_->begin() + static_cast<std::ptrdiff_t>(older_size_), bad.begin());
+          size = older_size_;
+          break;
+        case 2: bad[n / 2] ^= std::byte{0x10}; break;  // corrupted
+        case 3: size = n - 3; break;                    // truncated
+        case 4: bad[4] = std::byte{0x7f}; break;        // another version
+      }
+      endpoint_.send_to(cell_, std::span<const std::byte>(bad).first(size));
+      ++sent_;
+    }
+    if (++commands_ % 4 == 0) {  // keep a command a few periods old for the reordered ones
+      older_.emplace();
+      std::copy(bytes.begin(), bytes.end(), older_->begin());
+      older_size_ = n;
+    }
+  }
+
+ private:
+  static constexpr int kPerCommand = 17;  // 10,000 over a thesis cycle's 620 periods
+  link::UdpEndpoint& endpoint_;
+  link::LoopbackAddress cell_;
+  std::uint32_t budget_;
+  std::uint32_t sent_ = 0;
+  std::uint64_t commands_ = 0;
+  std::optional<std::array<std::byte, link::kMaxPacketBytes>> older_;
+  std::size_t older_size_ = 0;
+};
+
 }  // namespace
 
 RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options) {
@@ -72,6 +122,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   sim::Recorder recorder(s, controller, {}, robot.preparatory_delay + robot.sample_period,
                          tau_s / static_cast<double>(substeps));
   Releases releases(controller, tau_s);
+  Chaos chaos(endpoint, options.cell, options.chaos_packets);
 
   RemoteRun out;
   out.state_to_command_us.reserve(static_cast<std::size_t>(s.simulation.max_time / tau_s) + 16);
@@ -118,6 +169,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             command.state_sequence = packet.header.stamp.sequence;
             command.counts = cell.take_command();
             session.send(command);
+            chaos.after(command, session.last_sent(), packet.header.stamp.sequence);
             ++out.commands;
             out.state_to_command_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - arrived).count());
             if (pending_fine_step && pending_truth) recorder.fine_step(*pending_fine_step, *pending_truth);
@@ -133,6 +185,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   }
   session.send(link::Bye{link::Bye::Reason::shutdown});
   out.counters = session.counters();
+  out.chaos_packets = chaos.sent();
   const auto preset = cell.preset_angles();
   const bool counters = s.plant.arm.has_joints() && s.controller.counter_model && s.controller.counter_model->encoders;
   sim::PlantDetails details{cell.refusal_detail(), cell.faulted() ? "the robot reported a fault" : ""};

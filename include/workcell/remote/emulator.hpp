@@ -37,6 +37,8 @@ struct EmulatorReport {
   std::uint64_t commands_missed = 0;  // periods that ended without a valid command
   std::uint64_t commands_late = 0;    // valid packets answering an older state: dropped
   std::uint64_t commands_refused = 0; // over the speed limit: the robot held
+  std::optional<std::uint64_t> last_command_period;  // the robot period of the last command applied
+  std::optional<std::uint64_t> stop_period;          // the robot period in which it stopped
   bool command_timeout = false;       // the robot stopped: no valid command for N periods
   std::optional<double> timeout_time; // s of cell time, when it stopped
   std::string end;                    // why the emulator ended

@@ -20,12 +20,16 @@ struct RemoteOptions {
   link::LoopbackAddress cell;
   std::chrono::milliseconds connect_timeout{10'000};
   std::uint16_t link_loss_periods = 4;  // robot periods without a state: the link is lost
+  // Testing the cell's guard: this many bad packets in all, sent beside the commands (replayed,
+  // reordered, corrupted, truncated, of another version); the cell must drop every one.
+  std::uint32_t chaos_packets = 0;
 };
 
 struct RemoteRun {
   sim::RunResult run;
   link::LinkCounters counters;  // of every datagram from the cell
   std::uint64_t states = 0, commands = 0;
+  std::uint32_t chaos_packets = 0;  // bad packets sent to test the cell
   std::vector<double> state_to_command_us;  // per robot state: its arrival to the command on the wire
   std::optional<std::string> link_lost;     // why the run ended early
 };

@@ -1,0 +1,8 @@
+# Two processes each paced in real time: run alone, so that a loaded machine does not starve them.
+add_executable(remote_tests cell_link_test.cpp)
+target_link_libraries(remote_tests PRIVATE workcell_options workcell_test_support nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(remote_tests PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WORKCELL_CLI="$<TARGET_FILE:workcell>")
+add_dependencies(remote_tests workcell)
+gtest_discover_tests(remote_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)

@@ -1,0 +1,168 @@
+// The controller and the cell emulator in two processes on loopback, as a user runs them: the same
+// synchronisation as simulate, and the faults — either side killed, a burst of bad packets.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/cli.hpp"
+
+extern char** environ;
+
+namespace workcell::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+// `workcell ARGS...` started in the background, its stdout in a file.
+class Background {
+ public:
+  Background(std::vector<std::string> args, std::filesystem::path out) : out_(std::move(out)) {
+    args.insert(args.begin(), WORKCELL_CLI);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (posix_spawn(&pid_, WORKCELL_CLI, &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Background() {
+    if (pid_ > 0 && !done_) {
+      kill(pid_, SIGKILL);
+      wait();
+    }
+  }
+  void kill_now() { kill(pid_, SIGKILL); }
+  // The exit status; -1 when killed by a signal.
+  int wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    done_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string output() const { return slurp(out_); }
+  bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false;
+  std::filesystem::path out_;
+};
+
+class CellLink : public CliTest {
+ protected:
+  // Starts the emulator on a free port; returns "127.0.0.1:PORT" once it listens.
+  std::string serve(const std::string& scenario) {
+    emulator_ = std::make_unique<Background>(
+        std::vector<std::string>{"cell", "serve", scenario, "--listen", "127.0.0.1:0"}, dir_ / "cell.log");
+    EXPECT_TRUE(emulator_->started());
+    const std::regex listening("listening on (127\\.0\\.0\\.1:[0-9]+)");
+    for (int i = 0; i < 500; ++i) {  // 10 s at most for it to start
+      std::smatch m;
+      const auto text = emulator_->output();
+      if (std::regex_search(text, m, listening)) return m[1];
+      std::this_thread::sleep_for(20ms);
+    }
+    ADD_FAILURE() << "the emulator did not listen: " << emulator_->output();
+    return "";
+  }
+  std::unique_ptr<Background> controller(const std::string& scenario, const std::string& cell,
+                                         std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"run", scenario, "--cell", cell, "--quiet", "--out", (dir_ / "run").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Background>(args, dir_ / "run.log");
+  }
+  nlohmann::json json(const std::filesystem::path& file) { return nlohmann::json::parse(slurp(file)); }
+
+  std::unique_ptr<Background> emulator_;
+};
+
+const std::string kFeedback = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml";
+
+TEST_F(CellLink, TwoProcessesSynchroniseAsTheSimulatorDoes) {
+  const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto cell = serve(kFeedback);
+  auto ctl = controller(kFeedback, cell);
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output();
+  EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
+
+  const auto a = json(dir_ / "sim/summary.json")["sync_error_mm"];
+  const auto b = json(dir_ / "run/summary.json")["sync_error_mm"];
+  ASSERT_TRUE(b.is_object()) << slurp(dir_ / "run/summary.json");
+  for (const char* k : {"max", "rms", "mean", "peak_to_peak"})
+    EXPECT_NEAR(b[k].get<double>(), a[k].get<double>(), 0.1) << k;
+  const auto rt = json(dir_ / "run/runtime.json");
+  EXPECT_EQ(rt["mode"], "cell link");
+  EXPECT_EQ(rt["robot_states"], rt["commands"]);
+  EXPECT_GT(rt["state_to_command"]["count"].get<int>(), 500);
+  EXPECT_EQ(rt["link"]["accepted"], rt["link"]["received"]);  // nothing the cell sent was dropped
+}
+
+TEST_F(CellLink, ABurstOfBadPacketsIsDroppedAndCountedAndTheMotionIsUnaffected) {
+  const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto cell = serve(kFeedback);
+  auto ctl = controller(kFeedback, cell, {"--chaos-packets", "10000"});
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output();
+  ASSERT_EQ(emulator_->wait(), 0);
+  const auto log = emulator_->output();
+  // Every command applied (one per robot period), every bad packet dropped by its kind.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("\\(([0-9]+) robot periods; commands applied ([0-9]+), missed 0")))
+      << log;
+  EXPECT_EQ(m[1], m[2]);
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("([0-9]+) datagrams, ([0-9]+) accepted"))) << log;
+  EXPECT_EQ(std::stoi(m[1]) - std::stoi(m[2]), 10000) << log;
+  for (const char* kind : {"malformed", "bad checksum", "wrong version", "duplicate"})
+    EXPECT_TRUE(std::regex_search(log, std::regex("[1-9][0-9]* " + std::string(kind)))) << kind << ": " << log;
+  EXPECT_EQ(json(dir_ / "run/summary.json")["sync_error_mm"], json(dir_ / "sim/summary.json")["sync_error_mm"]);
+}
+
+TEST_F(CellLink, TheRobotHoldsWithinTwoPeriodsWhenTheControllerIsKilledDuringSynchronisation) {
+  const auto cell = serve(kFeedback);
+  auto ctl = controller(kFeedback, cell);
+  std::this_thread::sleep_for(9s);  // synchronisation runs from about 5.4 s to 15 s of the cycle
+  ctl->kill_now();
+  ctl->wait();
+  ASSERT_EQ(emulator_->wait(), 0) << emulator_->output();
+  const auto log = emulator_->output();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("robot stopped in period ([0-9]+) .*last command applied in period "
+                                                   "([0-9]+): no valid command for 2 periods")))
+      << log;
+  // From the period after the last command the robot got no increment (it held); it reported the
+  // fault as the third period opened: periods last + 1 and last + 2 had no valid command.
+  const int stop = std::stoi(m[1]), last = std::stoi(m[2]);
+  EXPECT_EQ(stop - last - 1, 2);
+  EXPECT_GT(last, 5.4 / 0.0288);  // it was synchronising
+}
+
+TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheCellIsKilled) {
+  const auto cell = serve(kFeedback);
+  auto ctl = controller(kFeedback, cell);
+  std::this_thread::sleep_for(9s);
+  emulator_->kill_now();
+  emulator_->wait();
+  EXPECT_EQ(ctl->wait(), 0) << ctl->output();
+  const auto summary = json(dir_ / "run/summary.json");
+  EXPECT_EQ(summary["status"], "aborted") << summary.dump();
+  EXPECT_NE(summary["reason"].get<std::string>().find("link lost: no robot state"), std::string::npos);
+  EXPECT_NE(json(dir_ / "run/runtime.json")["link_lost"], nullptr);
+}
+
+}  // namespace
+}  // namespace workcell::test
