@@ -50,10 +50,9 @@ struct Fixture {
     for (std::size_t i = 0; i < kJoints; ++i) {
       const auto& j = model.joints[i];
       const auto& l = (*model.links)[i];
-      const KDL::RigidBodyInertia inertia(
-          l.mass, KDL::Vector(l.com.x(), l.com.y(), l.com.z()),
-          KDL::RotationalInertia(l.inertia(0, 0), l.inertia(1, 1), l.inertia(2, 2), l.inertia(0, 1), l.inertia(0, 2),
-                                 l.inertia(1, 2)));
+      const KDL::RigidBodyInertia inertia(l.mass, KDL::Vector(l.com.x(), l.com.y(), l.com.z()),
+                                          KDL::RotationalInertia(l.inertia(0, 0), l.inertia(1, 1), l.inertia(2, 2),
+                                                                 l.inertia(0, 1), l.inertia(0, 2), l.inertia(1, 2)));
       chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(j.a, j.alpha, j.d, 0.0), inertia));
     }
     std::mt19937 rng(1);

@@ -6,6 +6,7 @@ target_include_directories(workcell_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(workcell_test_support PUBLIC workcell_options GTest::gtest)
 target_compile_definitions(workcell_test_support PRIVATE WORKCELL_CLI="$<TARGET_FILE:workcell>")
 add_dependencies(workcell_test_support workcell)
+
 add_subdirectory(config)
 add_subdirectory(robot)
 add_subdirectory(vision)
@@ -24,3 +25,4 @@ add_subdirectory(design)
 add_subdirectory(experiment)
 add_subdirectory(remote)
 add_subdirectory(golden)
+add_test(NAME layering COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-layering)

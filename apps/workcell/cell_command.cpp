@@ -51,7 +51,8 @@ void serve(const ServeOptions& o) {
 }  // namespace
 
 void register_cell_command(CLI::App& app) {
-  auto* cell = app.add_subcommand("cell", "The cell emulator: a scenario's simulated cell in real time behind the links");
+  auto* cell =
+      app.add_subcommand("cell", "The cell emulator: a scenario's simulated cell in real time behind the links");
   cell->require_subcommand(1);
   auto opts = std::make_shared<ServeOptions>();
   auto* cmd = cell->add_subcommand("serve", "Serve the cell to one controller (docs/protocol.md) until it says bye");

@@ -54,12 +54,15 @@ void register_design_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "design", "Design a cell (appendix J): intercept and productive time, idle time, the optimal camera-robot "
                 "distance D* and the verdict; exit status 3 when the cell has no solution");
-  cmd->add_option("cell", opts->cell, "Cell file or scenario (TOML, docs/design.md)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("cell", opts->cell, "Cell file or scenario (TOML, docs/design.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", opts->json, "Print JSON instead of text");
   cmd->add_option("--spacing", opts->spacing_mm, "Rate a stream of parts this far apart on the belt (mm)")
       ->check(CLI::PositiveNumber);
   auto* out = cmd->add_option("--out", opts->out, "Directory for design.html (with --sweep)");
-  cmd->add_flag("--sweep", opts->sweep, "Write the sweep report with the paper's figures to DIR/design.html")->needs(out);
+  cmd->add_flag("--sweep", opts->sweep, "Write the sweep report with the paper's figures to DIR/design.html")
+      ->needs(out);
   cmd->callback([opts] { run_design(*opts); });
 }
 

@@ -54,10 +54,9 @@ void register_experiment_command(CLI::App& app) {
     ids.push_back(e.id);
     list += fmt::format("\n  {}: {}", e.id, e.description);
   }
-  auto* cmd = app.add_subcommand("experiment",
-                                 "Run a named experiment and print its tables, the thesis's numbers "
-                                 "beside the simulated ones. Experiments:" +
-                                     list);
+  auto* cmd = app.add_subcommand("experiment", "Run a named experiment and print its tables, the thesis's numbers "
+                                               "beside the simulated ones. Experiments:" +
+                                                   list);
   cmd->add_option("id", opts->id, "The experiment")->required()->check(CLI::IsMember(ids));
   cmd->add_option("--out", opts->out,
                   "Write DIR/experiment.json (the tables as data) and DIR/report.html (with figures)");

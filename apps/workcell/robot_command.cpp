@@ -35,7 +35,8 @@ struct RobotOptions {
 
 std::vector<double> checked(const std::vector<double>& v, std::size_t n, const char* option, const char* what) {
   if (v.size() != n)
-    throw std::invalid_argument(fmt::format("{}: expected {} comma-separated numbers ({}), got {}", option, n, what, v.size()));
+    throw std::invalid_argument(
+        fmt::format("{}: expected {} comma-separated numbers ({}), got {}", option, n, what, v.size()));
   for (const double x : v)
     if (!std::isfinite(x)) throw std::invalid_argument(fmt::format("{}: {} is not a finite number", option, x));
   return v;
@@ -101,7 +102,9 @@ void run_ik(const RobotOptions& o) {
   print(out);
 }
 
-void run_jacobian(const RobotOptions& o) { print({{"jacobian", rows(robot::Kinematics(load(o)).jacobian(joint_angles(o)))}}); }
+void run_jacobian(const RobotOptions& o) {
+  print({{"jacobian", rows(robot::Kinematics(load(o)).jacobian(joint_angles(o)))}});
+}
 
 // Friction only enters torques, so the inertia matrix does not ask the file for it.
 robot::DynamicsOptions dynamics_options(const RobotOptions& o, bool with_friction) {

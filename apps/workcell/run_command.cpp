@@ -36,8 +36,9 @@ void print_stats(const runtime::RunSnapshot& rt) {
   for (const auto& t : rt.threads) {
     fmt::print("  thread {} every {:.3f} ms: {} releases, {} missed; wake-up latency p50 {:.1f} µs, p99 {:.1f} µs, "
                "max {:.1f} µs\n",
-               t.name, static_cast<double>(t.period_ns) * 1e-6, t.releases, t.missed_releases, us(t.wake_latency.percentile_ns(0.5)),
-               us(t.wake_latency.percentile_ns(0.99)), us(t.wake_latency.max_ns));
+               t.name, static_cast<double>(t.period_ns) * 1e-6, t.releases, t.missed_releases,
+               us(t.wake_latency.percentile_ns(0.5)), us(t.wake_latency.percentile_ns(0.99)),
+               us(t.wake_latency.max_ns));
     for (const auto& task : t.tasks)
       fmt::print("    {:<14} execution p50 {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs; {} overruns\n", task.name,
                  us(task.execution.percentile_ns(0.5)), us(task.execution.percentile_ns(0.99)),
@@ -49,7 +50,9 @@ void print_stats(const runtime::RunSnapshot& rt) {
 nlohmann::ordered_json percentiles(std::vector<double> us) {
   if (us.empty()) return nullptr;
   std::sort(us.begin(), us.end());
-  const auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))]; };
+  const auto at = [&](double q) {
+    return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))];
+  };
   return {{"count", us.size()}, {"p50_us", at(0.5)}, {"p99_us", at(0.99)}, {"max_us", us.back()}};
 }
 
@@ -68,9 +71,15 @@ void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const 
   j["commands"] = result.commands;
   j["chaos_packets"] = result.chaos_packets;
   j["state_to_command"] = percentiles(result.state_to_command_us);
-  j["link"] = {{"received", c.received},         {"accepted", c.accepted},   {"malformed", c.malformed},
-               {"bad_checksum", c.bad_checksum}, {"wrong_version", c.wrong_version}, {"duplicate", c.duplicate},
-               {"out_of_order", c.out_of_order}, {"late", c.late},           {"foreign", c.foreign}};
+  j["link"] = {{"received", c.received},
+               {"accepted", c.accepted},
+               {"malformed", c.malformed},
+               {"bad_checksum", c.bad_checksum},
+               {"wrong_version", c.wrong_version},
+               {"duplicate", c.duplicate},
+               {"out_of_order", c.out_of_order},
+               {"late", c.late},
+               {"foreign", c.foreign}};
   j["link_lost"] = result.link_lost ? nlohmann::ordered_json(*result.link_lost) : nlohmann::ordered_json(nullptr);
   write_file(dir / "runtime.json", j.dump(2) + "\n");
   if (!o.quiet && o.stats) fmt::print("  state to command: {}\n", j["state_to_command"].dump());

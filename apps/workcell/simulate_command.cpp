@@ -27,10 +27,10 @@ void run_simulate(const SimulateOptions& o) {
 
 void register_simulate_command(CLI::App& app) {
   auto opts = std::make_shared<SimulateOptions>();
-  auto* cmd = app.add_subcommand("simulate", "Simulate one operating cycle of a cell and write trace, summary and report");
+  auto* cmd =
+      app.add_subcommand("simulate", "Simulate one operating cycle of a cell and write trace, summary and report");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--set", opts->overrides, "Override a scenario key, e.g. --set conveyor.speed_mm_s=150")
-      ->take_all();
+  cmd->add_option("--set", opts->overrides, "Override a scenario key, e.g. --set conveyor.speed_mm_s=150")->take_all();
   cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
   cmd->callback([opts] { run_simulate(*opts); });

@@ -33,9 +33,12 @@ void run_tune(const TuneOptions& o) {
   if (o.method == "zn-cycle") {
     const auto r = tuning::tune_continuous_cycle(scenario);
     if (o.json) {
-      nlohmann::ordered_json j = {{"method", "zn-cycle"},     {"ku", r.ku},
-                                  {"pu_s", r.pu},             {"pi", gains_json(r.pi, false)},
-                                  {"pid", gains_json(r.pid, true)}, {"trials", r.trials.size()}};
+      nlohmann::ordered_json j = {{"method", "zn-cycle"},
+                                  {"ku", r.ku},
+                                  {"pu_s", r.pu},
+                                  {"pi", gains_json(r.pi, false)},
+                                  {"pid", gains_json(r.pid, true)},
+                                  {"trials", r.trials.size()}};
       fmt::print("{}\n", j.dump(2));
       return;
     }
@@ -55,8 +58,8 @@ void run_tune(const TuneOptions& o) {
     return;
   }
   fmt::print("{}: trial and error (5.3.1), {} simulated runs\n", scenario.name, r.trials.size());
-  fmt::print("  oscillates from Kc = {:.3f}; chosen Kc = {:.3f}, Ti = {}, Td = {:.3f} s\n", r.oscillating_kc, r.chosen.kc,
-             ti_text(r.chosen.ti), r.chosen.td);
+  fmt::print("  oscillates from Kc = {:.3f}; chosen Kc = {:.3f}, Ti = {}, Td = {:.3f} s\n", r.oscillating_kc,
+             r.chosen.kc, ti_text(r.chosen.ti), r.chosen.td);
 }
 
 }  // namespace

@@ -71,12 +71,8 @@ void run_analyze(const AnalyzeOptions& o) {
   vision::Analyzer analyzer(std::move(parts), {image.width(), image.height(), {o.mm_per_px[0], o.mm_per_px[1]}},
                             config);
   const auto result = analyzer.analyze(image);
-  json out{{"image", o.image},
-           {"size_px", {image.width(), image.height()}},
-           {"mm_per_px", o.mm_per_px},
-           {"method", o.method},
-           {"noise_fraction", result.noise_fraction},
-           {"parts", json::array()},
+  json out{{"image", o.image},         {"size_px", {image.width(), image.height()}}, {"mm_per_px", o.mm_per_px},
+           {"method", o.method},       {"noise_fraction", result.noise_fraction},    {"parts", json::array()},
            {"refusals", json::array()}};
   for (const auto& s : result.parts) out["parts"].push_back(sighting_json(s));
   for (const auto& r : result.refusals)

@@ -6,9 +6,7 @@
 
 namespace workcell::cell {
 
-Conveyor::Conveyor(const ConveyorConfig& config) : config_(config), noise_(config.seed) {
-  speed_ = profile_speed(0.0);
-}
+Conveyor::Conveyor(const ConveyorConfig& config) : config_(config), noise_(config.seed) { speed_ = profile_speed(0.0); }
 
 double Conveyor::profile_speed(double t) const {
   double v = config_.nominal_speed;

@@ -135,8 +135,8 @@ Document Document::from_file(const std::filesystem::path& file) {
   try {
     doc.state_->root = toml::parse_file(name);
   } catch (const toml::parse_error& e) {
-    throw Error({Issue{name, static_cast<int>(e.source().begin.line), "",
-                       fmt::format("not valid TOML: {}", e.description())}});
+    throw Error(
+        {Issue{name, static_cast<int>(e.source().begin.line), "", fmt::format("not valid TOML: {}", e.description())}});
   }
   return doc;
 }
@@ -284,8 +284,8 @@ std::int64_t Table::integer_or(std::string_view key, std::int64_t fallback, std:
   if (n == nullptr) return fallback;
   const auto v = n->value_exact<std::int64_t>();
   if (!v || *v < lo || *v > hi) {
-    fail(key, fmt::format("expected an integer in [{}, {}], got {}", lo, hi,
-                          v ? fmt::format("{}", *v) : type_name(*n)));
+    fail(key,
+         fmt::format("expected an integer in [{}, {}], got {}", lo, hi, v ? fmt::format("{}", *v) : type_name(*n)));
     return fallback;
   }
   return *v;
@@ -358,8 +358,8 @@ std::optional<std::vector<double>> Table::optional_numbers(std::string_view key,
                   range.describe(), with_unit(unit));
   const toml::array* arr = n->as_array();
   if (arr == nullptr || (count != 0 && arr->size() != count) || arr->empty()) {
-    fail(key, fmt::format("expected {}, got {}", expected,
-                          arr ? fmt::format("{} elements", arr->size()) : type_name(*n)));
+    fail(key,
+         fmt::format("expected {}, got {}", expected, arr ? fmt::format("{} elements", arr->size()) : type_name(*n)));
     return std::nullopt;
   }
   std::vector<double> out;
@@ -418,8 +418,7 @@ std::vector<Table> Table::tables(std::string_view key) {
   auto& views = doc_->state_->views;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto& el = *arr->get(i);
-    views.push_back({el.as_table(), fmt::format("{}[{}]", full_key(key), i),
-                     static_cast<int>(el.source().begin.line)});
+    views.push_back({el.as_table(), fmt::format("{}[{}]", full_key(key), i), static_cast<int>(el.source().begin.line)});
     out.push_back(Table(doc_, views.size() - 1));
   }
   return out;

@@ -23,8 +23,7 @@ CommandStreamer::Result CommandStreamer::send(const Vec3& increment) {
   desired_ += increment;
   const double q = port_.quantum();
   Vec3 delta;
-  for (int i = 0; i < 3; ++i)
-    delta[i] = static_cast<double>(std::llround((desired_[i] - start_[i]) / q) - sent_[i]);
+  for (int i = 0; i < 3; ++i) delta[i] = static_cast<double>(std::llround((desired_[i] - start_[i]) / q) - sent_[i]);
   const double limit_counts = std::floor(port_.max_increment() / q);
   if (delta.norm() > limit_counts) {
     // Keep the direction; truncate toward zero so the clipped step stays within the limit.

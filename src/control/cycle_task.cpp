@@ -20,8 +20,8 @@ const char* to_string(CyclePhase phase) {
 }
 
 CycleTask::CycleTask(const CycleConfig& config, std::unique_ptr<planning::PathModel> model,
-                     const planning::ControllerTiming& timing, plant::RobotPort& robot,
-                     const plant::BeltSensor& belt, const Channel<VisionReport>& vision)
+                     const planning::ControllerTiming& timing, plant::RobotPort& robot, const plant::BeltSensor& belt,
+                     const Channel<VisionReport>& vision)
     : config_(config),
       model_(std::move(model)),
       timing_(timing),

@@ -28,7 +28,8 @@ void VisionTask::step(const Release& release) {
         throw std::logic_error("camera port: a part needs 1 to Observation::kMaxFrames frames, each with its time");
       if (analysis_->found) {
         const auto& a = *analysis_;
-        observation_ = Observation{a.position, a.belt_counts, now, a.theta, a.symmetry, a.identity, a.confidence, a.frames};
+        observation_ =
+            Observation{a.position, a.belt_counts, now, a.theta, a.symmetry, a.identity, a.confidence, a.frames};
       }
     }
     capture_times_[static_cast<std::size_t>(taken_)] = now;

@@ -246,8 +246,7 @@ Cell read(config::Document& doc) {
   const auto station = read_station(root, c);
   read_workpiece(root.table("workpiece"), c, station, centreline_y, surface_z);
   read_robot(root.table("robot"), c);
-  c.robot_speed =
-      root.table("path").number("robot_speed_mm_s", Range::between(0, 5000).with_lo_open(), "mm/s") * mm;
+  c.robot_speed = root.table("path").number("robot_speed_mm_s", Range::between(0, 5000).with_lo_open(), "mm/s") * mm;
   read_controller(root, c);
   read_supervisor(root, c);
   accept_run_settings(root);

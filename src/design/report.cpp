@@ -76,12 +76,13 @@ nlohmann::json to_json(const DesignReport& report) {
   j["synchronisation_time_s"] = field(&CycleTiming::synchronisation_time);
   j["return_time_s"] = field(&CycleTiming::return_time);
   j["cycle_time_s"] = field(&CycleTiming::cycle_time);
-  j["appendix_d"] = {{"mu", d.cycle.root.mu}, {"f", number_or_null(d.cycle.root.f)}, {"g", number_or_null(d.cycle.root.g)}};
+  j["appendix_d"] = {
+      {"mu", d.cycle.root.mu}, {"f", number_or_null(d.cycle.root.f)}, {"g", number_or_null(d.cycle.root.g)}};
   if (d.normalised) {
     const auto& n = *d.normalised;
-    j["normalised"] = {{"mu", n.mu},   {"r_im", n.r_im}, {"r_yom", n.r_yom}, {"r_zom", n.r_zom},
-                       {"r_m", n.r_m}, {"r_dm", n.r_dm}, {"r_1", n.r_1},     {"r_0", n.r_0},
-                       {"r_ap", n.r_ap}, {"r_arr", n.r_arr}, {"r_w", n.r_w}, {"r_id", n.r_id}};
+    j["normalised"] = {{"mu", n.mu},     {"r_im", n.r_im},   {"r_yom", n.r_yom}, {"r_zom", n.r_zom},
+                       {"r_m", n.r_m},   {"r_dm", n.r_dm},   {"r_1", n.r_1},     {"r_0", n.r_0},
+                       {"r_ap", n.r_ap}, {"r_arr", n.r_arr}, {"r_w", n.r_w},     {"r_id", n.r_id}};
   }
   if (report.spacing) j["spacing_mm"] = *report.spacing / mm;
   j["cycle_rate"] = nlohmann::json::array();
@@ -101,10 +102,12 @@ std::string to_text(const DesignReport& report) {
     const auto& t = *d.cycle.timing;
     const auto& n = *d.normalised;
     s += fmt::format("  analysis time t_im       {:8.3f} s    r_im = {:.3f}\n", t.analysis_time, n.r_im);
-    s += fmt::format("  intercept time t_m       {:8.3f} s    r_m  = {:.3f}  (leaves at {:.3f} s after the detection)\n",
-                     t.intercept_time, n.r_m, t.departure_time);
-    s += fmt::format("  intercept distance d_m   {:8.1f} mm   r_dm = {:.3f}  (upstream limit L1 = {:.1f} mm, r_1 = {:.3f})\n",
-                     t.intercept_distance / mm, n.r_dm, (c.upstream_limit - c.camera_x) / mm, n.r_1);
+    s +=
+        fmt::format("  intercept time t_m       {:8.3f} s    r_m  = {:.3f}  (leaves at {:.3f} s after the detection)\n",
+                    t.intercept_time, n.r_m, t.departure_time);
+    s += fmt::format(
+        "  intercept distance d_m   {:8.1f} mm   r_dm = {:.3f}  (upstream limit L1 = {:.1f} mm, r_1 = {:.3f})\n",
+        t.intercept_distance / mm, n.r_dm, (c.upstream_limit - c.camera_x) / mm, n.r_1);
     s += fmt::format("  approach / arrival       {:8.3f} s / {:.3f} s\n", t.approach_time, t.arrival_time);
     s += fmt::format("  productive time t_w      {:8.3f} s    r_w  = {:.3f}  (synchronised {:.3f} s)\n",
                      t.productive_time, n.r_w, t.synchronisation_time);
@@ -120,13 +123,15 @@ std::string to_text(const DesignReport& report) {
       s += fmt::format(": productive time {:.3f} s", d.optimal_timing->productive_time);
       if (d.cycle.timing) {
         // + 0.0 turns a rounded −0 into 0.
-        const double gain = std::round(100.0 * (d.optimal_timing->productive_time / d.cycle.timing->productive_time - 1.0));
+        const double gain =
+            std::round(100.0 * (d.optimal_timing->productive_time / d.cycle.timing->productive_time - 1.0));
         s += fmt::format(", {:+.0f} %", gain + 0.0);
       }
     }
     s += "\n";
   } else {
-    s += "  optimal distance D*      none: no camera distance up to 1000 m puts the interception on the upstream limit\n";
+    s +=
+        "  optimal distance D*      none: no camera distance up to 1000 m puts the interception on the upstream limit\n";
   }
   s += "  cycle rate (detection to back at rest; the spacing below which parts are missed):\n";
   for (const auto& r : report.rates) {
@@ -153,8 +158,11 @@ using report::Series;
 // Fig. 3: the paper's normalised model, the part at the camera when the analysis starts.
 Figure intercept_time_figure(const Cell& cell) {
   // Titles are gnuplot enhanced text: _{...} is a subscript.
-  Figure f{"Fig. 3: normalised intercept time r_{m} against μ = V_{r}/V_{c}", "μ = V_{r} / V_{c}",
-           "r_{m} = t_{m} / (D/V_{c})", {}, {}};
+  Figure f{"Fig. 3: normalised intercept time r_{m} against μ = V_{r}/V_{c}",
+           "μ = V_{r} / V_{c}",
+           "r_{m} = t_{m} / (D/V_{c})",
+           {},
+           {}};
   const double d = cell.distance(), scale = d / cell.belt_speed;
   const Vec3 off = cell.home - Vec3(0.0, cell.target_y, cell.target_z + cell.approach_height);
   for (int frames = 1; frames <= 5; ++frames) {
@@ -180,7 +188,10 @@ Figure timing_chart(const Cell& cell, Scheme scheme, std::vector<std::string>& n
   const double d = c.distance(), scale = d / c.belt_speed;
   Figure f{fmt::format("Fig. {}: control scheme {}, μ = {:.2f}", 3 + static_cast<int>(scheme), static_cast<int>(scheme),
                        c.robot_speed / c.belt_speed),
-           "t / (D/V_{c}), from the detection", "d / D, from the camera", {}, {}};
+           "t / (D/V_{c}), from the detection",
+           "d / D, from the camera",
+           {},
+           {}};
   const auto normalised = [&](const std::string& title, const std::vector<std::pair<double, double>>& path) {
     Series s{title, {}, {}};
     for (const auto& [time, x] : path) {
@@ -206,7 +217,8 @@ Figure timing_chart(const Cell& cell, Scheme scheme, std::vector<std::string>& n
   f.markers = {{(c.upstream_limit - c.camera_x) / d, "upstream limit r_{1}"},
                {(c.downstream_limit - c.camera_x) / d, "downstream limit r_{1} + r_{0}"},
                {1.0, "home"}};
-  if (scheme != Scheme::home) f.markers.push_back({(c.waiting_position().x() - c.camera_x) / d, "waiting position d/D"});
+  if (scheme != Scheme::home)
+    f.markers.push_back({(c.waiting_position().x() - c.camera_x) / d, "waiting position d/D"});
   f.height = 520;
   return f;
 }
@@ -216,7 +228,8 @@ Figure distance_figure(const DesignReport& r) {
   const double hi = 2.0 * std::max(cell.distance(), r.design.optimal_distance.value_or(0.0));
   const double lo = std::max(cell.home.x() - cell.upstream_limit, 0.2 * hi) + 1e-3;
   Figure f{"Productive and idle time against the camera-robot distance D", "D (mm)", "time (s)", {}, {}};
-  Series productive{"productive time t_{w}", {}, {}}, idle{"idle time t_{id}", {}, {}}, hold{"held before leaving", {}, {}};
+  Series productive{"productive time t_{w}", {}, {}}, idle{"idle time t_{id}", {}, {}},
+      hold{"held before leaving", {}, {}};
   double top = 0.0;
   for (int i = 0; i <= 200; ++i) {
     const double d = lo + (hi - lo) * i / 200.0;
@@ -242,8 +255,10 @@ Figure rate_figure(const DesignReport& r) {
   Figure f{"Cycle rate against the spacing of the parts on the belt", "spacing (mm)", "parts per minute", {}, {}};
   for (const auto& s : r.rates) {
     if (!s.timing) continue;
-    Series se{fmt::format("scheme {} (from {:.0f} mm: {:.2f} /min)", static_cast<int>(s.scheme), s.min_spacing / mm, s.max_rate),
-              {}, {}};
+    Series se{fmt::format("scheme {} (from {:.0f} mm: {:.2f} /min)", static_cast<int>(s.scheme), s.min_spacing / mm,
+                          s.max_rate),
+              {},
+              {}};
     for (int i = 0; i <= 300; ++i) {
       const double spacing = widest * (0.25 + 1.75 * i / 300.0);
       se.x.push_back(spacing / mm);

@@ -69,8 +69,7 @@ std::string label(const RunSpec& r) {
 // Every run is made once, however many tables and figures use it.
 class Runs {
  public:
-  explicit Runs(std::filesystem::path cell)
-      : cell_(std::move(cell)), base_(sim::load_scenario(cell_)) {}
+  explicit Runs(std::filesystem::path cell) : cell_(std::move(cell)), base_(sim::load_scenario(cell_)) {}
   const sim::Scenario& base() const { return base_; }
   const sim::RunResult& operator()(const RunSpec& r) {
     auto it = done_.find(r);
@@ -166,7 +165,8 @@ report::Series joint_velocity(const sim::RunResult& run, int joint) {
     q.push_back(row.values[c]);
     t.push_back(row.time);
   }
-  return {fmt::format("joint {}", joint), t, robot::derivative(q, run.scenario.controller.timing.sample_period), "lines"};
+  return {fmt::format("joint {}", joint), t, robot::derivative(q, run.scenario.controller.timing.sample_period),
+          "lines"};
 }
 
 std::vector<report::Marker> envelope_markers(const sim::Scenario& s) {
@@ -396,10 +396,9 @@ Table table_sync(Runs& runs) {
                         number(sync_mm(run, &S::final), 3)});
     }
   }
-  t.note =
-      "Set by the plant's errors, not by the path model: the thesis's nominal kinematics (appendix H) driving "
-      "Corke's PUMA 560, and whatever error terms the cell file sets (belt regulation, a τd the model does not "
-      "assume, a scale error). On the ideal plant they are below a micrometre (table 4.23).";
+  t.note = "Set by the plant's errors, not by the path model: the thesis's nominal kinematics (appendix H) driving "
+           "Corke's PUMA 560, and whatever error terms the cell file sets (belt regulation, a τd the model does not "
+           "assume, a scale error). On the ideal plant they are below a micrometre (table 4.23).";
   return t;
 }
 
@@ -474,12 +473,11 @@ Table table_4_23(Runs& runs, const std::vector<GridPoint>& points) {
         refusals += fmt::format(" V_r = {:g}, v_c = {:g} mm/s, {}: {}.", p.robot_speed, p.belt_speed, which,
                                 run->summary.reason);
   }
-  t.note =
-      "The thesis's fig. 4.23 is lost in the text; it reports errors of up to ±15 mm depending on V_r/v_c and "
-      "1.0–2.0 mm with a proper combination. The statistics start 0.5 s after synchronisation starts. The x_vo "
-      "difference is the first sample's (table 4.1-xvo); near V_r/v_c = 1 the linearised quadratic (4.37) "
-      "degenerates (its leading coefficient m + c − V_r/v_c vanishes)." +
-      (refusals.empty() ? std::string() : " Not run to the end:" + refusals);
+  t.note = "The thesis's fig. 4.23 is lost in the text; it reports errors of up to ±15 mm depending on V_r/v_c and "
+           "1.0–2.0 mm with a proper combination. The statistics start 0.5 s after synchronisation starts. The x_vo "
+           "difference is the first sample's (table 4.1-xvo); near V_r/v_c = 1 the linearised quadratic (4.37) "
+           "degenerates (its leading coefficient m + c − V_r/v_c vanishes)." +
+           (refusals.empty() ? std::string() : " Not run to the end:" + refusals);
   return t;
 }
 
@@ -504,9 +502,8 @@ Table segment_budget_table(const SegmentBudget& b) {
   t.rows.push_back({text("t_co: the fixed part (if positive) + the exact solve the model also runs each sample"),
                     text("µs"), number(b.compare / us, 3), empty()});
   t.rows.push_back({text("n_s"), text("segments"), number(std::floor(b.segments), 0), empty()});
-  t.note =
-      "Each time is the fastest of several batches of calls on the first sample's problem of the thesis cell "
-      "(RT s = 10 mm, 100 mm/s).";
+  t.note = "Each time is the fastest of several batches of calls on the first sample's problem of the thesis cell "
+           "(RT s = 10 mm, 100 mm/s).";
   return t;
 }
 
@@ -671,8 +668,7 @@ planning::EllipseProblem first_interception_problem(const sim::RunResult& run) {
 }
 
 Experiment run_thesis_4_4(const Thesis44Options& options) {
-  Runs runs(options.cell.empty() ? shipped_scenario("thesis-cell-100")
-                                 : options.cell);
+  Runs runs(options.cell.empty() ? shipped_scenario("thesis-cell-100") : options.cell);
   Experiment e;
   e.id = "thesis-4.4";
   e.title = "Thesis 4.4: the minimum-time and reduced-torque models compared";
@@ -684,8 +680,8 @@ Experiment run_thesis_4_4(const Thesis44Options& options) {
               table_sync(runs), table_solvers(runs), table_4_23(runs, points)};
 
   const auto& timed = runs(rt(100, study_lead));
-  e.measured = {segment_budget_table(measure_segment_budget(first_interception_problem(timed),
-                                                            timed.scenario.controller.timing.sample_period, options.timing))};
+  e.measured = {segment_budget_table(measure_segment_budget(
+      first_interception_problem(timed), timed.scenario.controller.timing.sample_period, options.timing))};
 
   e.figures.push_back(figure_4_9());
   for (const auto& [fig, v] : std::vector<std::pair<std::string, double>>{{"4.14", 100}, {"4.15", 150}}) {

@@ -17,9 +17,9 @@ namespace workcell::experiment {
 namespace {
 
 struct Case {
-  std::string name;   // as the table and the figures show it
-  std::string figure; // the thesis's figure
-  std::string thesis; // what the thesis reports
+  std::string name;                            // as the table and the figures show it
+  std::string figure;                          // the thesis's figure
+  std::string thesis;                          // what the thesis reports
   std::function<void(sim::Scenario&)> change;  // from the cell as it is
 };
 
@@ -66,9 +66,7 @@ std::function<void(sim::Scenario&)> with_gains(const feedback::PidGains& g) {
 }  // namespace
 
 Experiment run_thesis_5(const Thesis5Options& options) {
-  const auto cell = options.cell.empty()
-                        ? shipped_scenario("thesis-cell-feedback")
-                        : options.cell;
+  const auto cell = options.cell.empty() ? shipped_scenario("thesis-cell-feedback") : options.cell;
   Experiment ex;
   ex.id = "thesis-5";
   ex.title = "Thesis chapter 5: the overall position feedback";
@@ -79,14 +77,18 @@ Experiment run_thesis_5(const Thesis5Options& options) {
               "the mean, ripple the peak-to-peak; settling is when the error stays within 0.5 mm of the offset.",
               "The Ziegler–Nichols settings use the Ku and Pu this simulated loop has, found by `workcell tune`."};
 
-  Table tuning_table{"5-tuning", "Ultimate gain and period (continuous cycling, 5.3.1)",
-                     {"v_c (mm/s)", "thesis Ku", "Ku here", "thesis Pu (s)", "Pu here (s)", "ZN PI here", "ZN PID here"},
-                     {},
-                     "The thesis tuned on its cell at one speed; here the loop is tuned at each speed."};
-  Table table{"5-responses", "Synchronisation with and without the outer loop (figs. 5.1, 5.3–5.7)",
-              {"case", "figure", "v_c (mm/s)", "thesis", "offset (mm)", "ripple p-p (mm)", "max |e| (mm)", "settling (s)"},
-              {},
-              "RT: the reduced-torque model with s = 10 mm; every other case the minimum-time model."};
+  Table tuning_table{
+      "5-tuning",
+      "Ultimate gain and period (continuous cycling, 5.3.1)",
+      {"v_c (mm/s)", "thesis Ku", "Ku here", "thesis Pu (s)", "Pu here (s)", "ZN PI here", "ZN PID here"},
+      {},
+      "The thesis tuned on its cell at one speed; here the loop is tuned at each speed."};
+  Table table{
+      "5-responses",
+      "Synchronisation with and without the outer loop (figs. 5.1, 5.3–5.7)",
+      {"case", "figure", "v_c (mm/s)", "thesis", "offset (mm)", "ripple p-p (mm)", "max |e| (mm)", "settling (s)"},
+      {},
+      "RT: the reduced-torque model with s = 10 mm; every other case the minimum-time model."};
 
   for (double vc : options.belt_speeds) {
     auto base = sim::load_scenario(cell);
@@ -126,8 +128,11 @@ Experiment run_thesis_5(const Thesis5Options& options) {
         {"figs. 5.4, 5.5: Ziegler–Nichols PI and PID", {4, 5}},
         {"figs. 5.6, 5.7: PI Kc = 0.6, Ti = 0.4 s, MT and RT", {6, 7}}};
     for (const auto& [title, members] : groups) {
-      report::Figure f{fmt::format("{}, v_c = {:.0f} mm/s", title, vc), "time from synchronisation start (s)",
-                       "effector x − part x (mm)", {}, {{0.0, ""}}};
+      report::Figure f{fmt::format("{}, v_c = {:.0f} mm/s", title, vc),
+                       "time from synchronisation start (s)",
+                       "effector x − part x (mm)",
+                       {},
+                       {{0.0, ""}}};
       for (std::size_t i : members) f.series.push_back(series[i]);
       ex.figures.push_back(std::move(f));
     }

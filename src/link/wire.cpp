@@ -323,8 +323,9 @@ DecodeStatus validate(const PartAnalysis& m) {
 }
 
 DecodeStatus validate(const CellTruth& m) {
-  return finite(m.belt_position, m.belt_speed) && finite(m.part_target) && finite(m.effector) ? DecodeStatus::ok
-                                                                                                : DecodeStatus::non_finite;
+  return finite(m.belt_position, m.belt_speed) && finite(m.part_target) && finite(m.effector)
+             ? DecodeStatus::ok
+             : DecodeStatus::non_finite;
 }
 
 DecodeStatus validate(const CameraFrame& m) {

@@ -97,8 +97,7 @@ EllipseSolution solve_virtual_interception_linearised(const EllipseProblem& p, c
       }
     }
   }
-  if (!best)
-    return {std::nullopt, Refusal{Refusal::Code::no_linearised_root, {}}};
+  if (!best) return {std::nullopt, Refusal{Refusal::Code::no_linearised_root, {}}};
   return {best, {}};
 }
 
@@ -129,13 +128,13 @@ PathStep ReducedTorqueModel::intercept(const PathInput& in) {
   if (!start_) start_ = in.command;
   const auto p = problem(in);
   const bool exact_solver = config_.solver == EllipseSolver::exact;
-  const auto sol = exact_solver ? solve_virtual_interception_exact(p) : solve_virtual_interception_linearised(p, *linearised_);
+  const auto sol =
+      exact_solver ? solve_virtual_interception_exact(p) : solve_virtual_interception_linearised(p, *linearised_);
   if (!first_) {
     // Both solvers once, at the first sample, for the summary; then only the chosen one runs.
     const auto exact = exact_solver ? sol : solve_virtual_interception_exact(p);
     const auto lin = exact_solver ? solve_virtual_interception_linearised(p, *linearised_) : sol;
-    if (exact.x_vo)
-      first_ = SolverComparison{*exact.x_vo, lin.x_vo.value_or(std::numeric_limits<double>::quiet_NaN())};
+    if (exact.x_vo) first_ = SolverComparison{*exact.x_vo, lin.x_vo.value_or(std::numeric_limits<double>::quiet_NaN())};
   }
   if (!sol.x_vo) {
     out.refusal = sol.refusal;
@@ -146,8 +145,8 @@ PathStep ReducedTorqueModel::intercept(const PathInput& in) {
   // V_r·τs each, so the part is exactly s behind B′ when the effector gets there (4.55 then holds).
   const auto& timing = config_.timing;
   const double step_max = config_.robot_speed * timing.sample_period;
-  const double t_meet = p.belt_speed > 0.0 ? (*sol.x_vo - p.c1) / p.belt_speed
-                                           : remaining_arc(p, *sol.x_vo) / config_.robot_speed;
+  const double t_meet =
+      p.belt_speed > 0.0 ? (*sol.x_vo - p.c1) / p.belt_speed : remaining_arc(p, *sol.x_vo) / config_.robot_speed;
   const double samples = std::max(1.0, std::ceil(t_meet / timing.sample_period - 1e-9));
   const double x_vo = p.belt_speed > 0.0 ? p.c1 + p.belt_speed * samples * timing.sample_period : *sol.x_vo;
   const double a = horizontal_axis(p, x_vo), b = std::abs(p.z_mo);

@@ -8,20 +8,18 @@ std::string describe(const Refusal& r) {
   const auto& v = r.values;
   switch (r.code) {
     case Refusal::Code::robot_slower_than_belt:
-      return fmt::format(
-          "no real interception time: the robot ({:.1f} mm/s) is slower than the belt ({:.1f} mm/s), "
-          "V_r/v_c = {:.3f} < 1 and g = 1 + (r²−1)·f = {:.3f} < 0 (appendix D, f = {:.3f})",
-          v[0] * 1e3, v[1] * 1e3, v[2], v[3], v[4]);
+      return fmt::format("no real interception time: the robot ({:.1f} mm/s) is slower than the belt ({:.1f} mm/s), "
+                         "V_r/v_c = {:.3f} < 1 and g = 1 + (r²−1)·f = {:.3f} < 0 (appendix D, f = {:.3f})",
+                         v[0] * 1e3, v[1] * 1e3, v[2], v[3], v[4]);
     case Refusal::Code::cannot_catch_up:
       return fmt::format(
           "no positive interception time: the part is already {:.1f} mm downstream of the robot's command "
           "and the robot ({:.1f} mm/s) cannot catch up with the belt ({:.1f} mm/s)",
           v[0] * 1e3, v[1] * 1e3, v[2] * 1e3);
     case Refusal::Code::no_elliptical_interception:
-      return fmt::format(
-          "no elliptical interception: the robot ({:.1f} mm/s) cannot cover the arc before the part "
-          "({:.1f} mm/s) passes (4.29 has no root)",
-          v[0] * 1e3, v[1] * 1e3);
+      return fmt::format("no elliptical interception: the robot ({:.1f} mm/s) cannot cover the arc before the part "
+                         "({:.1f} mm/s) passes (4.29 has no root)",
+                         v[0] * 1e3, v[1] * 1e3);
     case Refusal::Code::no_linearised_root:
       return "no root of the linearised interception equation (4.37) with a horizontal reach larger than the descent "
              "(the thesis's form of E needs a > b)";

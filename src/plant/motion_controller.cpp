@@ -26,8 +26,7 @@ AlterReply MotionController::alter(const AlterCounts& counts) {
   if (open_ < 0) return {AlterReply::Refusal::no_sample_open};
   const Vec3 r = Vec3(counts[0], counts[1], counts[2]) * config_.quantum;
   const double limit = config_.max_speed * config_.sample_period;
-  if (r.norm() > limit)
-    return {AlterReply::Refusal::over_speed_limit, r.norm(), limit};
+  if (r.norm() > limit) return {AlterReply::Refusal::over_speed_limit, r.norm(), limit};
   points_.back() = point(open_ - 1) + r * (1.0 + config_.scale_error);
   return {};
 }

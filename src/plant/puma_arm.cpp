@@ -113,9 +113,9 @@ std::optional<Joints> PumaArm::target_for(const Vec3& setpoint, double dt) {
     for (const IkSolution& s : all) {
       if (s.configuration != options_.configuration || !s.joint_outside_limits) continue;
       const auto& spec = controller_.model().joints[static_cast<std::size_t>(*s.joint_outside_limits)];
-      stop(fmt::format("setpoint {}: joint {} ({}) would leave its limits [{:.0f}, {:.0f}] deg, at {:.1f} deg", mm(setpoint),
-                       *s.joint_outside_limits + 1, spec.name, units::to_deg(spec.lower), units::to_deg(spec.upper),
-                       units::to_deg(s.q[*s.joint_outside_limits])));
+      stop(fmt::format("setpoint {}: joint {} ({}) would leave its limits [{:.0f}, {:.0f}] deg, at {:.1f} deg",
+                       mm(setpoint), *s.joint_outside_limits + 1, spec.name, units::to_deg(spec.lower),
+                       units::to_deg(spec.upper), units::to_deg(s.q[*s.joint_outside_limits])));
       return std::nullopt;
     }
     stop(fmt::format("setpoint {}: no posture within the joint limits", mm(setpoint)));

@@ -106,7 +106,9 @@ class EmulatedCell final : public control::Task {
       session_.send(link::part_analysis(analysis, plant_.camera().refusal_detail(), detections_));
     }
     const auto truth = plant_.truth();
-    session_.send(link::CellTruth{stamp_ns(t), truth.belt_position, truth.belt_speed,
+    session_.send(link::CellTruth{stamp_ns(t),
+                                  truth.belt_position,
+                                  truth.belt_speed,
                                   {truth.part_target.x(), truth.part_target.y(), truth.part_target.z()},
                                   {truth.effector.x(), truth.effector.y(), truth.effector.z()}});
     link::SensorState sensor;
@@ -147,8 +149,9 @@ class EmulatedCell final : public control::Task {
     state.ready = !stopped_ && !arm_fault;
     state.fault = stopped_ || arm_fault;
     state.command_timeout = stopped_;
-    state.fault_code = stopped_ ? link::FaultCode::command_timeout
-                                : arm_fault ? link::FaultCode::servo : link::FaultCode::none;
+    state.fault_code = stopped_    ? link::FaultCode::command_timeout
+                       : arm_fault ? link::FaultCode::servo
+                                   : link::FaultCode::none;
     state.holding = last_result_ != link::CommandResult::applied;
     state.command_result = stopped_ || arm_fault ? link::CommandResult::not_ready : last_result_;
     if (const auto* board = plant_.encoders()) state.joint_registers = board->registers();

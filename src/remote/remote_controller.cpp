@@ -84,8 +84,8 @@ class Chaos {
           size = older_size_;
           break;
         case 2: bad[n / 2] ^= std::byte{0x10}; break;  // corrupted
-        case 3: size = n - 3; break;                    // truncated
-        case 4: bad[4] = std::byte{0x7f}; break;        // another version
+        case 3: size = n - 3; break;                   // truncated
+        case 4: bad[4] = std::byte{0x7f}; break;       // another version
       }
       endpoint_.send_to(cell_, std::span<const std::byte>(bad).first(size));
       ++sent_;
@@ -130,8 +130,8 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   std::optional<sim::PlantTruth> pending_truth;
   bool started = false, running = true;
   auto last_state = Clock::now();
-  const auto loss = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-      options.link_loss_periods * tau_s));
+  const auto loss =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.link_loss_periods * tau_s));
   link::Packet packet;
   while (running) {
     const auto status = session.receive(packet, std::chrono::milliseconds(2));
@@ -171,7 +171,8 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             session.send(command);
             chaos.after(command, session.last_sent(), packet.header.stamp.sequence);
             ++out.commands;
-            out.state_to_command_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - arrived).count());
+            out.state_to_command_us.push_back(
+                std::chrono::duration<double, std::micro>(Clock::now() - arrived).count());
             if (pending_fine_step && pending_truth) recorder.fine_step(*pending_fine_step, *pending_truth);
             pending_fine_step.reset();
             const auto registers = cell.registers();

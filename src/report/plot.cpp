@@ -23,16 +23,16 @@ std::string quoted(const std::string& s) {
 }
 
 std::string script_for(const Figure& f) {
-  std::string s = fmt::format(
-      "set terminal svg size {},{} dynamic enhanced font 'sans,12' background rgb 'white'\n"
-      "set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right top\n"
-      "set datafile missing 'nan'\n",
-      f.width, f.height, quoted(f.title), quoted(f.x_label), quoted(f.y_label));
+  std::string s = fmt::format("set terminal svg size {},{} dynamic enhanced font 'sans,12' background rgb 'white'\n"
+                              "set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right top\n"
+                              "set datafile missing 'nan'\n",
+                              f.width, f.height, quoted(f.title), quoted(f.x_label), quoted(f.y_label));
   for (std::size_t i = 0; i < f.series.size(); ++i) {
     s += fmt::format("$d{} << EOD\n", i);
     const auto& se = f.series[i];
     for (std::size_t j = 0; j < se.x.size() && j < se.y.size(); ++j)
-      s += std::isfinite(se.y[j]) ? fmt::format("{:.6g} {:.6g}\n", se.x[j], se.y[j]) : fmt::format("{:.6g} nan\n", se.x[j]);
+      s += std::isfinite(se.y[j]) ? fmt::format("{:.6g} {:.6g}\n", se.x[j], se.y[j])
+                                  : fmt::format("{:.6g} nan\n", se.x[j]);
     s += "EOD\n";
   }
   std::string plot;

@@ -54,9 +54,8 @@ std::vector<std::vector<std::string>> scenario_rows(const sim::Scenario& scenari
       {"belt encoder resolution", fmt::format("{:.3f} mm/count", s.encoder_resolution * 1e3)},
       {"camera station x", mm(s.camera.station_x)},
       {"workpiece Y_c, Z_d", fmt::format("{:.1f} mm, {:.1f} mm", s.workpiece.lateral * 1e3, s.workpiece.height * 1e3)},
-      {"robot home (x0, y0, z0)",
-       fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", c.cycle.home.x() * 1e3, c.cycle.home.y() * 1e3,
-                   c.cycle.home.z() * 1e3)},
+      {"robot home (x0, y0, z0)", fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", c.cycle.home.x() * 1e3,
+                                              c.cycle.home.y() * 1e3, c.cycle.home.z() * 1e3)},
       {"path model", std::string(c.path.model->name)},
       {"robot speed V_r", mm_s(c.path.settings.robot_speed)},
       {"controller delays", c.path.delays == control::PathConfig::Delays::compensated ? "compensated" : "ignored"},
@@ -64,8 +63,7 @@ std::vector<std::vector<std::string>> scenario_rows(const sim::Scenario& scenari
        fmt::format("{}, {}, {}", ms(c.timing.sample_period), ms(c.timing.preparatory_delay), ms(c.timing.total_delay))},
       {"plant τd", ms(s.motion_controller.preparatory_delay)},
       {"ALTER quantum", fmt::format("{:.4f} mm", s.motion_controller.quantum * 1e3)},
-      {"envelope",
-       fmt::format("{} to {}", mm(c.cycle.envelope.upstream_limit), mm(c.cycle.envelope.downstream_limit))},
+      {"envelope", fmt::format("{} to {}", mm(c.cycle.envelope.upstream_limit), mm(c.cycle.envelope.downstream_limit))},
   };
 }
 

@@ -1,7 +1,7 @@
 #include "workcell/robot/chain.hpp"
 
-#include "walk.hpp"
 #include "trig.hpp"
+#include "walk.hpp"
 
 namespace workcell::robot {
 

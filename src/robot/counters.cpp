@@ -80,7 +80,8 @@ Joints CounterReader::read(const CounterRegisters& registers) {
 
 Joints CounterReader::angles() const {
   Joints q;
-  for (std::size_t i = 0; i < kJoints; ++i) q[static_cast<int>(i)] = static_cast<double>(counts_[i]) * encoders_[i].resolution;
+  for (std::size_t i = 0; i < kJoints; ++i)
+    q[static_cast<int>(i)] = static_cast<double>(counts_[i]) * encoders_[i].resolution;
   return q;
 }
 

@@ -32,6 +32,8 @@ JointDerivatives differentiate(std::span<const Joints> positions, double period)
   return out;
 }
 
-std::vector<double> derivative(std::span<const double> samples, double period) { return derivative_of(samples, period); }
+std::vector<double> derivative(std::span<const double> samples, double period) {
+  return derivative_of(samples, period);
+}
 
 }  // namespace workcell::robot

@@ -22,16 +22,20 @@ Vec3 rx_t(const ChainStep& st, const Vec3& v) {
 }
 
 // Inertia about a point displaced by d from the centre of mass, less the inertia about the centre.
-Mat3 parallel_axis(double mass, const Vec3& d) { return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); }
+Mat3 parallel_axis(double mass, const Vec3& d) {
+  return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+}
 
 }  // namespace
 
 Dynamics::Dynamics(const RobotModel& model, const DynamicsOptions& options) : chain_(model), options_(options) {
   if (!model.links)
-    throw std::invalid_argument(model.name + " (" + model.source + "): the robot file has no link mass data ([joint.link])");
-  if ((options.motor_inertia || options.friction) && !model.drives)
     throw std::invalid_argument(model.name + " (" + model.source +
-                                "): the robot file has no drive data ([joint.drive]) for the motor inertia and friction");
+                                "): the robot file has no link mass data ([joint.link])");
+  if ((options.motor_inertia || options.friction) && !model.drives)
+    throw std::invalid_argument(
+        model.name + " (" + model.source +
+        "): the robot file has no drive data ([joint.drive]) for the motor inertia and friction");
   for (std::size_t i = 0; i < kJoints; ++i) {
     const LinkInertia& l = (*model.links)[i];
     const Pose& frame = chain_.link_frame(static_cast<int>(i));

@@ -33,7 +33,9 @@ Angle rotation_between(const Vec3& w, const Vec3& u, const Vec3& v) {
 }
 
 // Rodrigues: x rotated by the angle (c, s) about unit axis w through the origin.
-Vec3 rotate(const Vec3& w, double c, double s, const Vec3& x) { return c * x + s * w.cross(x) + (1.0 - c) * w.dot(x) * w; }
+Vec3 rotate(const Vec3& w, double c, double s, const Vec3& x) {
+  return c * x + s * w.cross(x) + (1.0 - c) * w.dot(x) * w;
+}
 
 // Two rotations about intersecting unit axes w1 (applied last) and w2 taking u to v (|u| = |v|):
 // the intermediate point z = R2 u = R1^-1 v is alpha w1 + beta w2 + gamma (w1 x w2), gamma = +-root.
@@ -139,7 +141,8 @@ IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds&
         conf.right = sh.beta * arm_sign * vertical > 0;
         conf.up = elbow_sign * arm_sign * vertical > 0;
         conf.flip = wrist_sign > 0;
-        IkSolution& sol = out.solution[static_cast<std::size_t>((conf.right ? 0 : 4) + (conf.up ? 0 : 2) + (conf.flip ? 1 : 0))];
+        IkSolution& sol =
+            out.solution[static_cast<std::size_t>((conf.right ? 0 : 4) + (conf.up ? 0 : 2) + (conf.flip ? 1 : 0))];
         sol.configuration = conf;
         sol.q << a1.theta, a2.theta, theta3[e], a4.theta, a5.theta, a6.theta;
         for (int i = 0; i < kJoints; ++i) {
@@ -156,7 +159,8 @@ IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds&
   return out;
 }
 
-std::optional<IkSolution> Kinematics::nearest(const Pose& target, const Joints& current, const ConfigurationFilter& filter,
+std::optional<IkSolution> Kinematics::nearest(const Pose& target, const Joints& current,
+                                              const ConfigurationFilter& filter,
                                               const SingularityThresholds& thresholds) const {
   const IkSolutions all = inverse(target, thresholds);
   std::optional<IkSolution> best;

@@ -42,21 +42,21 @@ Posture posture_of(const Chain& chain, const Joints& q, const Vec3& wrist_in_too
   Pose tool;
   chain.frames(q, f, tool);
   const Joints& sign = chain.sign();
-  return {sign[1] * f[1].rotation.col(2), f[2].position,         tool * wrist_in_tool,
-          sign[3] * f[3].rotation.col(2), sign[4] * f[4].rotation.col(2), sign[5] * f[5].rotation.col(2)};
+  return {sign[1] * f[1].rotation.col(2), f[2].position,
+          tool * wrist_in_tool,           sign[3] * f[3].rotation.col(2),
+          sign[4] * f[4].rotation.col(2), sign[5] * f[5].rotation.col(2)};
 }
 
 }  // namespace
 
-std::string Configuration::code() const {
-  return {right ? 'r' : 'l', up ? 'u' : 'd', flip ? 'f' : 'n'};
-}
+std::string Configuration::code() const { return {right ? 'r' : 'l', up ? 'u' : 'd', flip ? 'f' : 'n'}; }
 
 ConfigurationFilter ConfigurationFilter::parse(std::string_view letters) {
   ConfigurationFilter f;
   auto set = [&](std::optional<bool>& slot, bool value, char letter) {
     if (slot && *slot != value)
-      throw std::invalid_argument(fmt::format("configuration \"{}\": '{}' contradicts an earlier letter", letters, letter));
+      throw std::invalid_argument(
+          fmt::format("configuration \"{}\": '{}' contradicts an earlier letter", letters, letter));
     slot = value;
   };
   for (const char ch : letters) {
@@ -169,7 +169,7 @@ Singularity Kinematics::singularity(const Joints& q, const SingularityThresholds
 Configuration Kinematics::configuration(const Joints& q) const {
   const Posture p = posture_of(chain_, q, wrist_in_tool_);
   const Vec3 reach = p.wrist - shoulder_;
-  const double offset = reach.dot(p.axis2);                    // along axis 2, towards the arm's plane
+  const double offset = reach.dot(p.axis2);                   // along axis 2, towards the arm's plane
   const double forward = reach.dot(axis_[0].cross(p.axis2));  // horizontal, across axis 2
   const double vertical = axis_[0].dot(Vec3::UnitZ());        // +-1
   const double bend = (p.elbow_point - shoulder_).cross(reach).dot(p.axis2);

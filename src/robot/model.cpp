@@ -93,14 +93,13 @@ std::filesystem::path resolve_robot(std::string_view name_or_path, const std::fi
   const std::filesystem::path as_path(name_or_path);
   std::error_code ec;
   if (std::filesystem::is_regular_file(as_path, ec)) return as_path;
-  const bool looks_like_name =
-      !name_or_path.empty() && as_path.filename() == as_path && as_path.extension() != ".toml";
+  const bool looks_like_name = !name_or_path.empty() && as_path.filename() == as_path && as_path.extension() != ".toml";
   if (looks_like_name) {
     const auto candidate = directory / (std::string(name_or_path) + ".toml");
     if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
   }
-  throw std::invalid_argument("robot \"" + std::string(name_or_path) + "\": no such file, and no robot of that name in " +
-                              directory.string());
+  throw std::invalid_argument("robot \"" + std::string(name_or_path) +
+                              "\": no such file, and no robot of that name in " + directory.string());
 }
 
 }  // namespace workcell::robot

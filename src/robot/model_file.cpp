@@ -63,7 +63,8 @@ Encoder read_encoder(Table t) {
 
 // Optional per-joint sections must be given for every joint or for none.
 template <typename T>
-std::optional<std::array<T, kJoints>> all_or_none(std::vector<Table>& joints, std::array<std::optional<T>, kJoints>& read,
+std::optional<std::array<T, kJoints>> all_or_none(std::vector<Table>& joints,
+                                                  std::array<std::optional<T>, kJoints>& read,
                                                   std::string_view section) {
   std::size_t present = 0;
   for (const auto& r : read) present += r.has_value() ? 1 : 0;
@@ -84,9 +85,9 @@ RobotModel read_model(config::Document& doc) {
   Table root = doc.root();
   m.name = root.string("name");
   m.description = root.string_or("description", "");
-  m.convention =
-      root.choice_or("convention", "standard", {"standard", "modified"}) == "modified" ? DhConvention::modified
-                                                                                        : DhConvention::standard;
+  m.convention = root.choice_or("convention", "standard", {"standard", "modified"}) == "modified"
+                     ? DhConvention::modified
+                     : DhConvention::standard;
   if (auto t = root.optional_table("base")) m.base = read_frame(*t);
   if (auto t = root.optional_table("tool")) m.tool = read_frame(*t);
 
@@ -110,7 +111,8 @@ RobotModel read_model(config::Document& doc) {
     j.lower = limits[0] * units::deg;
     j.upper = limits[1] * units::deg;
     if (!(limits[0] < limits[1]))
-      t.fail("limits_deg", fmt::format("expected [lower, upper] with lower < upper, got [{}, {}]", limits[0], limits[1]));
+      t.fail("limits_deg",
+             fmt::format("expected [lower, upper] with lower < upper, got [{}, {}]", limits[0], limits[1]));
     if (auto l = t.optional_table("link")) links[i] = read_link(*l);
     if (auto d = t.optional_table("drive")) drives[i] = read_drive(*d);
     if (auto e = t.optional_table("encoder")) encoders[i] = read_encoder(*e);

@@ -20,19 +20,19 @@ inline void sincos6(const Joints& x, Joints& s, Joints& c) {
     const auto quadrant = std::bit_cast<std::uint64_t>(shifted);  // low bits hold k mod 4
     const double r = (x[i] - k * pio2_hi) - k * pio2_lo;
     const double z = r * r;
-    const double sin_r =
-        r + r * z *
-                (-1.66666666666666324348e-01 +
-                 z * (8.33333333332248946124e-03 +
-                      z * (-1.98412698298579493134e-04 +
-                           z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-    const double cos_r =
-        1.0 - 0.5 * z +
-        z * z *
-            (4.16666666666666019037e-02 +
-             z * (-1.38888888888741095749e-03 +
-                  z * (2.48015872894767294178e-05 +
-                       z * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+    const double sin_r = r + r * z *
+                                 (-1.66666666666666324348e-01 +
+                                  z * (8.33333333332248946124e-03 +
+                                       z * (-1.98412698298579493134e-04 +
+                                            z * (2.75573137070700676789e-06 +
+                                                 z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+    const double cos_r = 1.0 - 0.5 * z +
+                         z * z *
+                             (4.16666666666666019037e-02 +
+                              z * (-1.38888888888741095749e-03 +
+                                   z * (2.48015872894767294178e-05 +
+                                        z * (-2.75573143513906633035e-07 +
+                                             z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
     // Odd quadrants swap sin and cos; quadrants 2, 3 negate sin, quadrants 1, 2 negate cos.
     const std::uint64_t swap = ~((quadrant & 1U) - 1U);
     const auto sb = std::bit_cast<std::uint64_t>(sin_r);

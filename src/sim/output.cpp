@@ -44,8 +44,10 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
   j["parameters"] = params;
   if (s.interception_time) {
     const auto& p = *s.interception_point;
-    j["interception"] = {{"time_s", num(*s.interception_time)}, {"x_mm", num(p.x() * 1e3)},
-                         {"y_mm", num(p.y() * 1e3)}, {"z_mm", num(p.z() * 1e3)}};
+    j["interception"] = {{"time_s", num(*s.interception_time)},
+                         {"x_mm", num(p.x() * 1e3)},
+                         {"y_mm", num(p.y() * 1e3)},
+                         {"z_mm", num(p.z() * 1e3)}};
   } else {
     j["interception"] = nullptr;
   }
@@ -81,8 +83,9 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
                         {"error_y_mm", num((o.position.y() - s.true_target_at_capture.y()) * 1e3)}};
   }
   j["departure_time_s"] = or_null(s.departure_time);
-  j["wait_time_s"] = s.departure_time && s.observation_time ? nlohmann::ordered_json(num(*s.departure_time - *s.observation_time))
-                                                            : nlohmann::ordered_json(nullptr);
+  j["wait_time_s"] = s.departure_time && s.observation_time
+                         ? nlohmann::ordered_json(num(*s.departure_time - *s.observation_time))
+                         : nlohmann::ordered_json(nullptr);
   j["cycle_time_s"] = or_null(s.cycle_time);
   j["camera"] = {{"frames", s.frames}, {"frame_time_left_ms", num(s.frame_time_left * 1e3)}};
   if (s.torques) {

@@ -33,8 +33,7 @@ SimulatedCamera::SimulatedCamera(const Scenario& s, const CameraView& view)
   const auto& p = s.plant;
   if (source_ == VisionSource::ground_truth) {
     noise_ = std::make_unique<cell::Normal>(p.vision.seed);
-    ground_truth_frames_ =
-        std::max(1, static_cast<int>(std::ceil(p.workpiece.length / p.camera.frame_length - 1e-9)));
+    ground_truth_frames_ = std::max(1, static_cast<int>(std::ceil(p.workpiece.length / p.camera.frame_length - 1e-9)));
   } else {
     station_ = std::make_unique<vision::CameraStation>(*p.station, *p.parts);
     part_ = p.workpiece.part;

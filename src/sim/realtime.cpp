@@ -7,7 +7,6 @@
 #include <memory>
 #include <thread>
 
-
 namespace workcell::sim {
 
 namespace {

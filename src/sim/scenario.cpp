@@ -32,8 +32,7 @@ void read_conveyor(config::Table t, Scenario& s) {
     for (auto& st : steps) {
       const double time = st.number("time_s", Range::at_least(0), "s");
       const double speed = st.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
-      if (!c.steps.empty() && time <= c.steps.back().time)
-        st.fail("time_s", "steps must be in increasing time order");
+      if (!c.steps.empty() && time <= c.steps.back().time) st.fail("time_s", "steps must be in increasing time order");
       c.steps.push_back({time, speed});
     }
   } else if (profile == "stop-restart") {
@@ -119,7 +118,8 @@ void read_workpiece(config::Table w, Scenario& s) {
     }
   }
   const double detector_x = s.plant.camera.station_x + s.plant.camera.detector_offset;
-  p.start_x = w.number_or("start_x_mm", (detector_x - p.leading_extent - 0.1) / mm, Range::between(-10000, 10000), "mm") * mm;
+  p.start_x =
+      w.number_or("start_x_mm", (detector_x - p.leading_extent - 0.1) / mm, Range::between(-10000, 10000), "mm") * mm;
   if (p.start_x + p.leading_extent >= detector_x)
     w.fail("start_x_mm", fmt::format("the part must start upstream of the detector at x = {:.1f} mm "
                                      "(its leading edge is at {:.1f} mm)",
@@ -128,14 +128,15 @@ void read_workpiece(config::Table w, Scenario& s) {
 
 // A robot file by name or path, with `tool_mm` appended to its tool transform; loaded only when
 // the arm needs it, but its keys are always read so a scenario can switch arms with --set.
-std::optional<robot::RobotModel> read_robot_model(config::Table& r, std::string_view name_key, std::string_view fallback,
-                                                  std::string_view tool_key, bool needed) {
+std::optional<robot::RobotModel> read_robot_model(config::Table& r, std::string_view name_key,
+                                                  std::string_view fallback, std::string_view tool_key, bool needed) {
   const std::string name = r.string_or(name_key, fallback);
   const auto tool = r.optional_numbers(tool_key, 3, Range::between(-2000, 2000), "mm");
   if (!needed) return std::nullopt;
   try {
     auto model = robot::load_robot(robot::resolve_robot(name));
-    if (tool) model.tool = model.tool * robot::Pose{robot::Mat3::Identity(), Vec3((*tool)[0], (*tool)[1], (*tool)[2]) * mm};
+    if (tool)
+      model.tool = model.tool * robot::Pose{robot::Mat3::Identity(), Vec3((*tool)[0], (*tool)[1], (*tool)[2]) * mm};
     return model;
   } catch (const std::invalid_argument& e) {
     r.fail(name_key, e.what());
@@ -183,8 +184,8 @@ void read_timing(config::Table& root, Scenario& s) {
         t->fail("total_delay_ms", fmt::format("must equal sample_period_ms + preparatory_delay_ms = {:.2f} ms (4.2)",
                                               c.total_delay / ms));
     }
-    s.controller.cycle.speed_window = static_cast<int>(
-        t->integer_or("speed_window_samples", 1, 1, control::CycleConfig::kMaxSpeedWindow));
+    s.controller.cycle.speed_window =
+        static_cast<int>(t->integer_or("speed_window_samples", 1, 1, control::CycleConfig::kMaxSpeedWindow));
   } else {
     c.total_delay = c.sample_period + c.preparatory_delay;
   }
@@ -192,7 +193,8 @@ void read_timing(config::Table& root, Scenario& s) {
   m.sample_period = c.sample_period;  // the ALTER port's clock is the controller's
   m.preparatory_delay = c.preparatory_delay;
   if (auto t = root.optional_table("motion_controller")) {
-    m.preparatory_delay = t->number_or("preparatory_delay_ms", c.preparatory_delay / ms, Range::between(0, 10000), "ms") * ms;
+    m.preparatory_delay =
+        t->number_or("preparatory_delay_ms", c.preparatory_delay / ms, Range::between(0, 10000), "ms") * ms;
     m.quantum = t->number_or("alter_quantum_mm", 0.01, Range::between(1e-9, 10).with_lo_open(), "mm") * mm;
     m.max_speed = t->number_or("max_speed_mm_s", 1000, Range::between(0, 1e5).with_lo_open(), "mm/s") * mm;
     m.scale_error = t->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
@@ -251,7 +253,8 @@ void read_supervisor(config::Table& root, Scenario& s) {
     c.waiting_position.x() = scheme == 3 ? c.envelope.upstream_limit : camera.station_x + d_home / 3.0;
   }
   const auto& env = c.envelope;
-  if (scheme > 1 && (c.waiting_position.x() < env.upstream_limit - 1e-9 || c.waiting_position.x() > env.downstream_limit))
+  if (scheme > 1 &&
+      (c.waiting_position.x() < env.upstream_limit - 1e-9 || c.waiting_position.x() > env.downstream_limit))
     t->fail(x ? "waiting_x_mm" : "waiting_fraction",
             fmt::format("the waiting position x = {:.1f} mm lies outside the working envelope [{:.1f}, {:.1f}] mm",
                         c.waiting_position.x() / mm, env.upstream_limit / mm, env.downstream_limit / mm));
@@ -335,7 +338,9 @@ Scenario read(config::Document& doc) {
 
 std::vector<config::Issue> validate(const Scenario& s) {
   auto issues = s.controller.validate();
-  auto fail = [&](std::string key, std::string message) { issues.push_back({{}, 0, std::move(key), std::move(message)}); };
+  auto fail = [&](std::string key, std::string message) {
+    issues.push_back({{}, 0, std::move(key), std::move(message)});
+  };
   const auto& p = s.plant;
   if (!(p.encoder_resolution > 0.0) || !std::isfinite(p.encoder_resolution))
     fail("belt_encoder.resolution_mm", "must be a finite number > 0");
@@ -365,7 +370,8 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<std:
   return read(doc);
 }
 
-Scenario parse_scenario(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides) {
+Scenario parse_scenario(std::string_view text, const std::string& source_name,
+                        const std::vector<std::string>& overrides) {
   auto doc = config::Document::from_string(text, source_name);
   for (const auto& o : overrides) doc.set(o);
   return read(doc);

@@ -59,8 +59,8 @@ std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Join
   options.motor_inertia = model->drives.has_value();
   options.payload.mass = s.plant.arm.payload;
   const robot::Dynamics dynamics(*model, options);
-  const auto result = robot::torques_from_counters(*s.plant.arm.controller_model, counter_start, dynamics,
-                                                   registers, s.controller.timing.sample_period);
+  const auto result = robot::torques_from_counters(*s.plant.arm.controller_model, counter_start, dynamics, registers,
+                                                   s.controller.timing.sample_period);
   for (int j = 1; j <= 6; ++j) trace.columns.push_back(fmt::format("tau{}_thesis_nm", j));
   TorqueSummary out;
   if (sum.interception_time) {
@@ -92,10 +92,9 @@ Recorder::Recorder(const Scenario& s, const control::Controller& controller, std
                    double total_delay, double fine_step)
     : scenario_(s), controller_(controller), tau_a_(total_delay), dt_(fine_step) {
   auto& trace = result_.trace;
-  trace.columns = {"belt_position_mm", "conveyor_speed_mm_s", "measured_speed_mm_s", "workpiece_x_mm",
-                   "workpiece_y_mm",   "workpiece_z_mm",      "command_x_mm",        "command_y_mm",
-                   "command_z_mm",     "effector_x_mm",       "effector_y_mm",       "effector_z_mm",
-                   "sync_error_x_mm"};
+  trace.columns = {"belt_position_mm", "conveyor_speed_mm_s", "measured_speed_mm_s", "workpiece_x_mm", "workpiece_y_mm",
+                   "workpiece_z_mm",   "command_x_mm",        "command_y_mm",        "command_z_mm",   "effector_x_mm",
+                   "effector_y_mm",    "effector_z_mm",       "sync_error_x_mm"};
   if (controller.feedback())
     trace.columns.insert(trace.columns.end(), {"measured_x_mm", "feedback_error_mm", "feedback_output_mm"});
   for (auto& c : arm_columns) trace.columns.push_back(std::move(c));
@@ -127,10 +126,18 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
   const Vec3& target = truth.part_target;
   const Vec3& effector = truth.effector;
   Trace::Row row{t, control::to_string(status.phase), {}};
-  row.values = {truth.belt_position * 1e3,  truth.belt_speed * 1e3,   status.belt_speed * 1e3,
-                target.x() * 1e3,           target.y() * 1e3,         target.z() * 1e3,
-                status.command.x() * 1e3,   status.command.y() * 1e3, status.command.z() * 1e3,
-                effector.x() * 1e3,         effector.y() * 1e3,       effector.z() * 1e3,
+  row.values = {truth.belt_position * 1e3,
+                truth.belt_speed * 1e3,
+                status.belt_speed * 1e3,
+                target.x() * 1e3,
+                target.y() * 1e3,
+                target.z() * 1e3,
+                status.command.x() * 1e3,
+                status.command.y() * 1e3,
+                status.command.z() * 1e3,
+                effector.x() * 1e3,
+                effector.y() * 1e3,
+                effector.z() * 1e3,
                 (effector.x() - target.x()) * 1e3};
   if (const auto* feedback = controller_.feedback()) {
     const auto f = feedback->output().latest();
@@ -147,7 +154,8 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
   const bool ended = phase == control::CyclePhase::done || phase == control::CyclePhase::refused ||
                      phase == control::CyclePhase::aborted;
   if (ended && !end_time_) end_time_ = t;
-  const double rest = phase == control::CyclePhase::refused ? 1.0 : tau_a_ + 2 * scenario_.controller.timing.sample_period;
+  const double rest =
+      phase == control::CyclePhase::refused ? 1.0 : tau_a_ + 2 * scenario_.controller.timing.sample_period;
   return !(end_time_ && t >= *end_time_ + rest);
 }
 
@@ -282,10 +290,8 @@ bool Simulation::step() {
 RunResult Simulation::finish() {
   auto& st = *state_;
   const auto& arm = st.plant.arm();
-  return st.recorder.finish(st.plant.details(),
-                            arm.counters() ? std::optional(arm.counter_start()) : std::nullopt);
+  return st.recorder.finish(st.plant.details(), arm.counters() ? std::optional(arm.counter_start()) : std::nullopt);
 }
-
 
 RunResult simulate(const Scenario& s) {
   Simulation run(s);

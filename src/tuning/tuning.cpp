@@ -73,15 +73,16 @@ Response response(const sim::RunResult& run) {
   Response out;
   if (e.size() < 8) return out;
   const std::size_t half = e.size() / 2;
-  const std::vector<double> first(e.begin(), e.begin() + static_cast<long>(half)), second(e.begin() + static_cast<long>(half), e.end());
+  const std::vector<double> first(e.begin(), e.begin() + static_cast<long>(half)),
+      second(e.begin() + static_cast<long>(half), e.end());
   out.offset = mean_of(second);
   const double r1 = rms(first, mean_of(first)), r2 = rms(second, out.offset);
   out.growth = r1 > 0.0 ? r2 / r1 : 0.0;
   const auto [lo, hi] = std::minmax_element(second.begin(), second.end());
   out.ripple = *hi - *lo;
   const auto& controller = run.scenario.controller;
-  out.period = oscillation_period(second, out.offset,
-                                  controller.feedback ? controller.feedback->sample_period : controller.timing.sample_period);
+  out.period = oscillation_period(
+      second, out.offset, controller.feedback ? controller.feedback->sample_period : controller.timing.sample_period);
   out.settling_time = t.back() - t.front();
   for (std::size_t i = e.size(); i-- > 0;) {
     if (std::abs(e[i] - out.offset) > 0.5e-3) {
@@ -131,7 +132,7 @@ ContinuousCycle tune_continuous_cycle(const sim::Scenario& base) {
   }
   out.ku = hi;
   out.pu = p_only(hi).response.period;
-  out.pi = {0.45 * out.ku, out.pu / 1.2, 0.0};            // (5.9)
+  out.pi = {0.45 * out.ku, out.pu / 1.2, 0.0};           // (5.9)
   out.pid = {0.6 * out.ku, out.pu / 2.0, out.pu / 8.0};  // (5.10)
   return out;
 }

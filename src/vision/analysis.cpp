@@ -54,9 +54,9 @@ Analyzer::Analyzer(PartsLibrary library, ImageGeometry geometry, AnalysisConfig 
   if (!(geometry.mm_per_px.x() > 0 && geometry.mm_per_px.y() > 0))
     throw std::invalid_argument("image scale (mm per pixel) must be positive");
   for (const auto& part : library_->parts()) {
-    const double k = std::isfinite(camera_height_mm) ? camera_height_mm / (camera_height_mm - part.thickness_mm()) : 1.0;
-    if (!(k > 0))
-      throw std::invalid_argument(fmt::format("part '{}' is thicker than the camera is high", part.name()));
+    const double k =
+        std::isfinite(camera_height_mm) ? camera_height_mm / (camera_height_mm - part.thickness_mm()) : 1.0;
+    if (!(k > 0)) throw std::invalid_argument(fmt::format("part '{}' is thicker than the camera is high", part.name()));
     magnification_.push_back(k);
     models_.emplace_back(part);
     if (config_.method == Method::lut)
@@ -82,7 +82,8 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
 
 // Convex hull, counter-clockwise in a y-up sense (monotone chain).
 std::vector<Vec2> hull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   p.erase(std::unique(p.begin(), p.end()), p.end());
   if (p.size() < 3) return p;
   std::vector<Vec2> h(2 * p.size());
@@ -143,8 +144,7 @@ void Analyzer::describe(const Blob& blob, Sighting& s) const {
   s.moments.xx = pixel_area * sx * sx * (static_cast<double>(m.sxx) - mx * static_cast<double>(m.sx) + n / 12);
   s.moments.yy = pixel_area * sy * sy * (static_cast<double>(m.syy) - my * static_cast<double>(m.sy) + n / 12);
   s.moments.xy = pixel_area * sx * sy * (static_cast<double>(m.sxy) - mx * static_cast<double>(m.sy));
-  s.principal_axis_rad =
-      wrap_angle(0.5 * std::atan2(2 * s.moments.xy, s.moments.xx - s.moments.yy), std::numbers::pi);
+  s.principal_axis_rad = wrap_angle(0.5 * std::atan2(2 * s.moments.xy, s.moments.xx - s.moments.yy), std::numbers::pi);
   const Vec2 lo(blob.left.index * sx, blob.top.index * sy);
   const Vec2 hi((blob.right.index + 1) * sx, (blob.bottom.index + 1) * sy);
   s.bounding = {(lo + hi) / 2, hi - lo, 0.0};
@@ -228,9 +228,8 @@ Analysis Analyzer::finish(bool frames_ran_out) {
   const std::int64_t background = static_cast<std::int64_t>(out.rows) * geometry_.width - blob_pixels;
   out.noise_fraction = background > 0 ? static_cast<double>(speck_pixels) / static_cast<double>(background) : 0.0;
   const bool noisy = out.noise_fraction > config_.max_noise_fraction;
-  const std::string noise_detail =
-      fmt::format("{:.2f} % of the background pixels are specks (limit {:.2f} %)", 100 * out.noise_fraction,
-                  100 * config_.max_noise_fraction);
+  const std::string noise_detail = fmt::format("{:.2f} % of the background pixels are specks (limit {:.2f} %)",
+                                               100 * out.noise_fraction, 100 * config_.max_noise_fraction);
 
   double largest = 0;
   for (std::size_t k = 0; k < library_->parts().size(); ++k)
@@ -248,13 +247,14 @@ Analysis Analyzer::finish(bool frames_ran_out) {
     if (noisy) {
       refuse(RefusalReason::too_noisy, noise_detail);
     } else if (b.touches_side || b.touches_top) {
-      refuse(RefusalReason::touches_window_edge,
-             b.touches_side ? "the silhouette reaches the left or right edge of the window"
-                            : "the silhouette reaches the top edge of the window");
+      refuse(RefusalReason::touches_window_edge, b.touches_side
+                                                     ? "the silhouette reaches the left or right edge of the window"
+                                                     : "the silhouette reaches the top edge of the window");
     } else if (b.touches_bottom) {
       if (frames_ran_out)
-        refuse(RefusalReason::incomplete,
-               fmt::format("the silhouette still reaches the last row after {} rows, and the frames ran out", out.rows));
+        refuse(
+            RefusalReason::incomplete,
+            fmt::format("the silhouette still reaches the last row after {} rows, and the frames ran out", out.rows));
       else
         refuse(RefusalReason::touches_window_edge, "the silhouette reaches the bottom edge of the window");
     } else if (area > largest) {

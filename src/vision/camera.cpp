@@ -23,7 +23,8 @@ Vec2 CameraConfig::belt_to_image(const Vec2& belt_mm, double plane_height_mm) co
   const double k = magnification(plane_height_mm);
   const double frame = std::max(0.0, std::round(-belt_mm.x() / window_along_mm));
   const double along = k * (belt_mm.x() + frame * window_along_mm);
-  return {window_across_mm / 2.0 - k * (belt_mm.y() - axis_lateral_mm), window_along_mm / 2.0 - along + frame * window_along_mm};
+  return {window_across_mm / 2.0 - k * (belt_mm.y() - axis_lateral_mm),
+          window_along_mm / 2.0 - along + frame * window_along_mm};
 }
 
 void CameraConfig::validate() const {

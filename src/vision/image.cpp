@@ -28,8 +28,8 @@ void BinaryImage::append(const BinaryImage& below) {
     return;
   }
   if (below.width_ != width_)
-    throw std::invalid_argument(fmt::format("cannot stack a {}-pixel-wide frame below a {}-pixel-wide image",
-                                            below.width_, width_));
+    throw std::invalid_argument(
+        fmt::format("cannot stack a {}-pixel-wide frame below a {}-pixel-wide image", below.width_, width_));
   bits_.insert(bits_.end(), below.bits_.begin(), below.bits_.end());
   height_ += below.height_;
 }
@@ -39,8 +39,7 @@ GreyImage read_grey_image(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file, ec))
     throw std::invalid_argument(fmt::format("{}: no such image file", file.string()));
   const cv::Mat m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  if (m.empty())
-    throw std::invalid_argument(fmt::format("{}: not a readable PGM or PNG image", file.string()));
+  if (m.empty()) throw std::invalid_argument(fmt::format("{}: not a readable PGM or PNG image", file.string()));
   GreyImage g;
   g.width = m.cols;
   g.height = m.rows;

@@ -59,8 +59,8 @@ ParameterTable::ParameterTable(const Part& part, const Vec2& mm_per_px, double r
     const auto largest = std::max_element(found.blobs.begin(), found.blobs.end(),
                                           [](const Blob& a, const Blob& b) { return a.sums.n < b.sums.n; });
     if (largest == found.blobs.end())
-      throw std::invalid_argument(fmt::format("part '{}' is too small to be seen at {} mm/pixel", part.name(),
-                                              mm_per_px.x()));
+      throw std::invalid_argument(
+          fmt::format("part '{}' is too small to be seen at {} mm/pixel", part.name(), mm_per_px.x()));
     entries_.push_back({theta, rectangle_parameters(*largest, mm_per_px)});
   }
 }
@@ -122,9 +122,11 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
     const Vec2 e = s.b - s.a;
     const double len2 = e.squaredNorm();
     const int i0 = std::max(0, static_cast<int>((std::min(s.a.x(), s.b.x()) - band_mm - origin_.x()) / cell_mm));
-    const int i1 = std::min(nx_ - 1, static_cast<int>((std::max(s.a.x(), s.b.x()) + band_mm - origin_.x()) / cell_mm) + 1);
+    const int i1 =
+        std::min(nx_ - 1, static_cast<int>((std::max(s.a.x(), s.b.x()) + band_mm - origin_.x()) / cell_mm) + 1);
     const int j0 = std::max(0, static_cast<int>((std::min(s.a.y(), s.b.y()) - band_mm - origin_.y()) / cell_mm));
-    const int j1 = std::min(ny_ - 1, static_cast<int>((std::max(s.a.y(), s.b.y()) + band_mm - origin_.y()) / cell_mm) + 1);
+    const int j1 =
+        std::min(ny_ - 1, static_cast<int>((std::max(s.a.y(), s.b.y()) + band_mm - origin_.y()) / cell_mm) + 1);
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const Vec2 p = origin_ + Vec2(i, j) * cell_mm;
@@ -160,17 +162,21 @@ double ContourModel::distance(const Vec2& p, Vec2& gradient) const {
 namespace {
 
 struct Residual {
-  double d;      // signed distance in the image (mm)
-  double inv;    // 1 / (its standard error along the sampling line, projected on the normal)
-  Vec2 normal;   // outward normal in the image
+  double d;     // signed distance in the image (mm)
+  double inv;   // 1 / (its standard error along the sampling line, projected on the normal)
+  Vec2 normal;  // outward normal in the image
 };
 
 class Fitter {
  public:
   Fitter(const ContourModel& model, std::span<const FitSample> samples, double magnification, const Vec2& mm_per_px,
          const FitOptions& options)
-      : model_(model), samples_(samples), k_(magnification), options_(options),
-        sigma_row_(mm_per_px.x() / std::sqrt(12.0)), sigma_column_(mm_per_px.y() / std::sqrt(12.0)) {}
+      : model_(model),
+        samples_(samples),
+        k_(magnification),
+        options_(options),
+        sigma_row_(mm_per_px.x() / std::sqrt(12.0)),
+        sigma_column_(mm_per_px.y() / std::sqrt(12.0)) {}
 
   // A pose with its rotation worked out once for all samples.
   struct Pose {

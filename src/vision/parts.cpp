@@ -44,9 +44,8 @@ Region flatten(const Outline& outline) {
   const auto& v = outline.vertices;
   if (v.size() < 2) throw std::invalid_argument("an outline needs at least two vertices");
   if (!outline.bulges.empty() && outline.bulges.size() != v.size())
-    throw std::invalid_argument(
-        fmt::format("an outline with {} vertices needs {} bulges (one per edge), got {}", v.size(), v.size(),
-                    outline.bulges.size()));
+    throw std::invalid_argument(fmt::format("an outline with {} vertices needs {} bulges (one per edge), got {}",
+                                            v.size(), v.size(), outline.bulges.size()));
   Region r;
   r.cut = outline.cut;
   r.vertices.push_back(v.front());
@@ -64,8 +63,7 @@ bool polygon_contains(const std::vector<Vec2>& poly, const Vec2& p) {
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const Vec2& a = poly[i];
     const Vec2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
       in = !in;
   }
   return in;
@@ -98,7 +96,8 @@ std::vector<Segment> true_boundary(const std::vector<Region>& regions) {
       for (std::size_t rj = 0; rj < regions.size(); ++rj) {
         if (rj == ri) continue;
         const auto& other = regions[rj].vertices;
-        for (std::size_t j = 0; j < other.size(); ++j) add_crossing(p0, p1, other[j], other[(j + 1) % other.size()], ts);
+        for (std::size_t j = 0; j < other.size(); ++j)
+          add_crossing(p0, p1, other[j], other[(j + 1) % other.size()], ts);
       }
       std::sort(ts.begin(), ts.end());
       for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
@@ -210,11 +209,13 @@ PartsLibrary read_library(config::Document& doc) {
         outline = Outline::circle({(*circle)[0], (*circle)[1]}, (*circle)[2], outline.cut);
       } else {
         if (points->size() % 2 != 0 || points->size() < 6) {
-          o.fail("points_mm", fmt::format("expected x, y pairs of at least 3 vertices, got {} numbers", points->size()));
+          o.fail("points_mm",
+                 fmt::format("expected x, y pairs of at least 3 vertices, got {} numbers", points->size()));
           outlines_ok = false;
           continue;
         }
-        for (std::size_t i = 0; i < points->size(); i += 2) outline.vertices.emplace_back((*points)[i], (*points)[i + 1]);
+        for (std::size_t i = 0; i < points->size(); i += 2)
+          outline.vertices.emplace_back((*points)[i], (*points)[i + 1]);
         if (auto bulges = o.optional_numbers("bulges", outline.vertices.size(), config::Range::any()))
           outline.bulges = *bulges;
         else if (o.has("bulges"))
@@ -249,9 +250,7 @@ PartsLibrary PartsLibrary::from_string(std::string_view toml, const std::string&
   return read_library(doc);
 }
 
-std::filesystem::path PartsLibrary::default_file() {
-  return config::data_directory().path / "data" / "parts.toml";
-}
+std::filesystem::path PartsLibrary::default_file() { return config::data_directory().path / "data" / "parts.toml"; }
 
 std::size_t PartsLibrary::index_of(std::string_view name) const {
   for (std::size_t i = 0; i < parts_.size(); ++i)

@@ -91,7 +91,8 @@ void Renderer::render(const Part& part, const Placement& placement, std::uint64_
           crossings_.clear();
           for (const auto& e : edges_)
             if (line >= e.y0 && line < e.y1) crossings_.push_back({e.x0 + (line - e.y0) * e.dxdy + shift, e.region});
-          std::sort(crossings_.begin(), crossings_.end(), [](const Crossing& a, const Crossing& b) { return a.x < b.x; });
+          std::sort(crossings_.begin(), crossings_.end(),
+                    [](const Crossing& a, const Crossing& b) { return a.x < b.x; });
           std::uint32_t mask = 0;
           for (std::size_t k = 0; k + 1 < crossings_.size(); ++k) {
             mask ^= std::uint32_t{1} << crossings_[k].region;

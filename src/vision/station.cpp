@@ -22,8 +22,9 @@ void StationConfig::validate() const {
 const StationSighting* StationResult::best() const {
   // A named part beats an unknown shape; then the more confident wins.
   auto rank = [](const StationSighting& s) { return std::pair(s.part_index >= 0, s.confidence); };
-  const auto it = std::max_element(parts.begin(), parts.end(),
-                                   [&](const StationSighting& a, const StationSighting& b) { return rank(a) < rank(b); });
+  const auto it = std::max_element(parts.begin(), parts.end(), [&](const StationSighting& a, const StationSighting& b) {
+    return rank(a) < rank(b);
+  });
   return it == parts.end() ? nullptr : &*it;
 }
 
@@ -62,7 +63,8 @@ StationResult CameraStation::observe(const Part& part, const BeltPose& at_trigge
                                      std::uint64_t seed, bool keep_image) {
   if (!(belt_speed_mm_s > 0) || !std::isfinite(belt_speed_mm_s))
     throw std::invalid_argument(fmt::format("belt speed must be positive, got {} mm/s", belt_speed_mm_s));
-  if (!std::isfinite(at_trigger.along_mm) || !std::isfinite(at_trigger.lateral_mm) || !std::isfinite(at_trigger.theta_rad))
+  if (!std::isfinite(at_trigger.along_mm) || !std::isfinite(at_trigger.lateral_mm) ||
+      !std::isfinite(at_trigger.theta_rad))
     throw std::invalid_argument("the part's pose must be finite");
   const CameraConfig& cam = config_.camera;
   const double k = cam.magnification(part.thickness_mm());

@@ -17,6 +17,16 @@ double run_to(Conveyor& c, double t_end) {
   return c.position();
 }
 
+// 0.1 m/s, stopped from `stop` to `restart` s.
+ConveyorConfig stop_restart(double stop, double restart) {
+  ConveyorConfig cfg;
+  cfg.nominal_speed = 0.1;
+  cfg.profile = ConveyorConfig::Profile::stop_restart;
+  cfg.stop_time = stop;
+  cfg.restart_time = restart;
+  return cfg;
+}
+
 TEST(Conveyor, ConstantSpeedIntegratesExactly) {
   ConveyorConfig cfg;
   cfg.nominal_speed = 0.15;
@@ -26,12 +36,7 @@ TEST(Conveyor, ConstantSpeedIntegratesExactly) {
 }
 
 TEST(Conveyor, StopAndRestart) {
-  ConveyorConfig cfg;
-  cfg.nominal_speed = 0.1;
-  cfg.profile = ConveyorConfig::Profile::stop_restart;
-  cfg.stop_time = 1.0;
-  cfg.restart_time = 2.0;
-  Conveyor c(cfg);
+  Conveyor c(stop_restart(1.0, 2.0));
   run_to(c, 1.5);
   EXPECT_EQ(c.speed(), 0.0);
   const double stopped_at = c.position();
@@ -43,11 +48,7 @@ TEST(Conveyor, StopAndRestart) {
 }
 
 TEST(Conveyor, AccelerationLimit) {
-  ConveyorConfig cfg;
-  cfg.nominal_speed = 0.1;
-  cfg.profile = ConveyorConfig::Profile::stop_restart;
-  cfg.stop_time = 0.5;
-  cfg.restart_time = 5.0;
+  ConveyorConfig cfg = stop_restart(0.5, 5.0);
   cfg.max_acceleration = 0.5;  // 0.2 s to stop from 0.1 m/s
   Conveyor c(cfg);
   run_to(c, 0.6);

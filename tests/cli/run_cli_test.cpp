@@ -12,8 +12,8 @@ class RunCli : public CliTest {};
 TEST_F(RunCli, RealTimeRunGivesTheSimulatedResultsAndTheRuntimeStatistics) {
   // The simulated plant is the clock of its world: however late a wake-up, the trace and summary
   // are those of simulate.
-  const auto rt = run("run " WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml --quiet --out " + dir_.string() +
-                      "/rt");
+  const auto rt =
+      run("run " WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml --quiet --out " + dir_.string() + "/rt");
   ASSERT_EQ(rt.status, 0) << rt.err;
   const auto sim = run("simulate " WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml --quiet --out " +
                        dir_.string() + "/sim");

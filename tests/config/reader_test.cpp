@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+using ::testing::HasSubstr;
 using workcell::config::Document;
 using workcell::config::Error;
 using workcell::config::Range;
-using ::testing::HasSubstr;
 
 namespace {
 

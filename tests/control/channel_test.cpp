@@ -67,36 +67,33 @@ TEST(Channel, SequenceAndTimeStampEveryValue) {
   }
 }
 
+// The reader's next fresh value is `value`, number `sequence`, and then there is none.
+void expect_fresh_once(Reader<int>& r, int value, std::uint64_t sequence) {
+  const auto f = r.fresh();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->value, value);
+  EXPECT_EQ(f->sequence, sequence);
+  EXPECT_FALSE(r.fresh());
+}
+
 TEST(Channel, FreshReturnsEachNewValueOnce) {
   Channel<int> ch;
   Reader<int> r(ch);
   ch.publish(7, 1.0);
-  auto f = r.fresh();
-  ASSERT_TRUE(f);
-  EXPECT_EQ(f->value, 7);
-  EXPECT_EQ(f->sequence, 1u);
+  expect_fresh_once(r, 7, 1u);
   EXPECT_FALSE(r.fresh());  // seen
-  EXPECT_FALSE(r.fresh());
   // latest() still gives it, any number of times.
   ASSERT_TRUE(r.latest());
   EXPECT_EQ(r.latest()->value, 7);
 
   ch.publish(8, 2.0);
-  f = r.fresh();
-  ASSERT_TRUE(f);
-  EXPECT_EQ(f->value, 8);
-  EXPECT_EQ(f->sequence, 2u);
-  EXPECT_FALSE(r.fresh());
+  expect_fresh_once(r, 8, 2u);
 
   // The latest-value slot keeps only the newest: two publishes between reads give the second,
   // and its sequence tells the reader one was missed.
   ch.publish(9, 3.0);
   ch.publish(10, 4.0);
-  f = r.fresh();
-  ASSERT_TRUE(f);
-  EXPECT_EQ(f->value, 10);
-  EXPECT_EQ(f->sequence, 4u);
-  EXPECT_FALSE(r.fresh());
+  expect_fresh_once(r, 10, 4u);
 }
 
 TEST(Channel, ReadersAreIndependent) {

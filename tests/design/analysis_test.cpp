@@ -24,9 +24,9 @@ TEST(Design, ReproducesThePapersWorkedExample) {
   const auto d = evaluate(paper());
   ASSERT_TRUE(d.cycle.timing) << d.cycle.violated;
   const auto& t = *d.cycle.timing;
-  EXPECT_NEAR(t.intercept_time, 0.985, 0.001);         // paper: "about 0.91 s" (docs/design.md)
-  EXPECT_NEAR(t.intercept_distance, 0.425, 0.001);     // paper: 425 mm
-  EXPECT_NEAR(t.productive_time, 3.25, 0.005);         // paper: 3.25 s
+  EXPECT_NEAR(t.intercept_time, 0.985, 0.001);      // paper: "about 0.91 s" (docs/design.md)
+  EXPECT_NEAR(t.intercept_distance, 0.425, 0.001);  // paper: 425 mm
+  EXPECT_NEAR(t.productive_time, 3.25, 0.005);      // paper: 3.25 s
   EXPECT_EQ(t.idle_time, 0.0);
   EXPECT_EQ(d.verdict, Verdict::under_sized);
   // D* puts the interception on the upstream limit: the productive time is the whole span L0/V_c.
@@ -63,8 +63,8 @@ TEST(Design, VerdictsAroundTheOptimalDistance) {
   EXPECT_GT(t.idle_time, 0.0);
   EXPECT_GT(t.hold_time, t.idle_time);  // holding shortens the run, so it waits longer than t_id
   EXPECT_NEAR(t.interception_x, over.cell.upstream_limit, 1e-9);
-  EXPECT_NEAR(over.normalised->r_id, over.normalised->r_1 - (t.free_interception_x - over.cell.camera_x) / over.cell.distance(),
-              1e-12);
+  EXPECT_NEAR(over.normalised->r_id,
+              over.normalised->r_1 - (t.free_interception_x - over.cell.camera_x) / over.cell.distance(), 1e-12);
 }
 
 TEST(Design, ProductiveTimeRisesToItsMaximumAtTheOptimalDistanceThenStays) {

@@ -105,10 +105,10 @@ TEST(CellFile, ReadsThePaperExample) {
   EXPECT_EQ(c.name, "paper-example");
   EXPECT_DOUBLE_EQ(c.belt_speed, 0.3);
   EXPECT_NEAR(c.distance(), 1.0, 1e-12);
-  EXPECT_NEAR(c.upstream_limit - c.camera_x, 0.17, 1e-12);    // L1
-  EXPECT_NEAR(c.downstream_limit - c.camera_x, 1.4, 1e-12);   // L1 + L0
-  EXPECT_NEAR(c.home.y() - c.target_y, 0.135, 1e-12);         // y_om
-  EXPECT_NEAR(c.home.z() - c.target_z, 0.0, 1e-12);           // z_om
+  EXPECT_NEAR(c.upstream_limit - c.camera_x, 0.17, 1e-12);   // L1
+  EXPECT_NEAR(c.downstream_limit - c.camera_x, 1.4, 1e-12);  // L1 + L0
+  EXPECT_NEAR(c.home.y() - c.target_y, 0.135, 1e-12);        // y_om
+  EXPECT_NEAR(c.home.z() - c.target_z, 0.0, 1e-12);          // z_om
   EXPECT_NEAR(design::analysis_time(c.vision, c.belt_speed), 0.43, 1e-12);
   EXPECT_EQ(c.part_offset, 0.0);
   EXPECT_EQ(c.scheme, design::Scheme::home);
@@ -140,8 +140,8 @@ TEST(CellFile, ThesisCellIsTheSimulatorsThesisCell) {
   const Cell scenario = design::load_cell(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml");
   expect_same_cell(file, scenario);
   EXPECT_EQ(file.vision.frames, 3);
-  EXPECT_NEAR(file.target_y, 0.5, 1e-12);   // centreline 470 mm + 30 mm
-  EXPECT_NEAR(file.target_z, -0.2, 1e-12);  // surface −300 mm + 100 mm
+  EXPECT_NEAR(file.target_y, 0.5, 1e-12);                        // centreline 470 mm + 30 mm
+  EXPECT_NEAR(file.target_z, -0.2, 1e-12);                       // surface −300 mm + 100 mm
   EXPECT_NEAR(file.controller.preparatory_delay, 0.070, 1e-12);  // the motion controller's real τd
   // The design of both, every number of the report.
   auto report_of = [](const Cell& c) {
@@ -194,8 +194,8 @@ TEST(CellFile, TheMotionControllersDelayIsTheRobots) {
 TEST(CellFile, UnknownKeyInAScenarioIsRefusedWithFileLineAndKey) {
   const std::string scenario = slurp(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml");
   for (const auto& [after, typo, key] : std::vector<std::tuple<std::string, std::string, std::string>>{
-           {"seed = 1\n", "sede = 1\n", "conveyor.sede"},                           // a run setting's table
-           {"[output]\n", "directori = \"out\"\n", "output.directori"},             // a table only the run has
+           {"seed = 1\n", "sede = 1\n", "conveyor.sede"},                // a run setting's table
+           {"[output]\n", "directori = \"out\"\n", "output.directori"},  // a table only the run has
            {"settling_time_s = 0.5\n", "[vision.camera]\nmodle = 1\n", "vision.camera.modle"},  // checked settings
            {"[path]\n", "robot_sped_mm_s = 1.0\n", "path.robot_sped_mm_s"}}) {
     std::string text = scenario;
@@ -265,8 +265,8 @@ TEST(CellFile, ReportsEveryProblemAtOnce) {
     keys.push_back(i.key);
     EXPECT_GT(i.line, 0) << i.to_string();
   }
-  EXPECT_THAT(keys, ::testing::IsSupersetOf({"workpiece.frames", "envelope.downstream_limit_mm", "robot.home_mm",
-                                             "robot_typo"}));
+  EXPECT_THAT(keys, ::testing::IsSupersetOf(
+                        {"workpiece.frames", "envelope.downstream_limit_mm", "robot.home_mm", "robot_typo"}));
 }
 
 TEST(CellFile, TheCameraSizesTheLibraryPart) {

@@ -16,7 +16,9 @@ namespace {
 
 class DesignCli : public workcell::test::CliTest {
  protected:
-  static std::string cell(const std::string& name) { return std::string(WORKCELL_SOURCE_DIR) + "/cells/" + name + ".toml"; }
+  static std::string cell(const std::string& name) {
+    return std::string(WORKCELL_SOURCE_DIR) + "/cells/" + name + ".toml";
+  }
 };
 
 }  // namespace

@@ -65,9 +65,9 @@ TEST(InterceptRoot, PaperExample) {
   // Section 5: μ = 600/300, r_im = 0.43·300/1000, r_yom = 135/1000, r_zom = 0.
   const auto r = normalised_intercept_time(2.0, 0.129, 0.135, 0.0);
   ASSERT_TRUE(r.r_m);
-  EXPECT_NEAR(*r.r_m * 1000.0 / 300.0, 0.9851, 1e-4);                                    // t_m, s
+  EXPECT_NEAR(*r.r_m * 1000.0 / 300.0, 0.9851, 1e-4);  // t_m, s
   EXPECT_NEAR((0.129 + *r.r_m) * 1000.0, 424.5, 0.1);  // (12): r_dm = r_im + r_m; d_m in mm (paper: 425)
-  EXPECT_DOUBLE_EQ(r.g, 1.0 + 3.0 * (1.0 + 0.135 * 0.135 / (0.871 * 0.871)));            // D.3
+  EXPECT_DOUBLE_EQ(r.g, 1.0 + 3.0 * (1.0 + 0.135 * 0.135 / (0.871 * 0.871)));  // D.3
 }
 
 TEST(InterceptRoot, AppendixDConditionForASlowRobot) {

@@ -45,8 +45,10 @@ Compared compare(const sim::Scenario& s, std::optional<double> distance = {}) {
   // The Summary has no departure time: the first sample of the interception phase, plus τd, and
   // the samples the supervisor held in `wait`, from the trace.
   const auto& rows = c.run.trace.rows;
-  const auto first = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return std::string_view(r.phase) == "intercept"; });
-  const auto held = std::count_if(rows.begin(), rows.end(), [](const auto& r) { return std::string_view(r.phase) == "wait"; });
+  const auto first =
+      std::find_if(rows.begin(), rows.end(), [](const auto& r) { return std::string_view(r.phase) == "intercept"; });
+  const auto held =
+      std::count_if(rows.begin(), rows.end(), [](const auto& r) { return std::string_view(r.phase) == "wait"; });
   c.intercept_time = *sum.interception_time - (first->time + s.plant.motion_controller.preparatory_delay);
   c.intercept_distance = sum.interception_point->x() - s.plant.camera.station_x;
   c.productive_time = *sum.productive_space / s.plant.conveyor.nominal_speed;

@@ -30,6 +30,19 @@ Vec3 line_setpoint(double t, double duration) {
   return kStart + Vec3(x, 0, 0);
 }
 
+// Steps the arm along the line of line_setpoint() every 4 ms for 1.5 s, calling `check` with each
+// setpoint after the step; stops at the first fault.
+template <class Check>
+void follow_line(Arm& arm, Check check) {
+  constexpr double dt = 4e-3, duration = 1.5;
+  for (double t = dt; t <= duration + 1e-9; t += dt) {
+    const Vec3 sp = line_setpoint(t, duration);
+    arm.step(sp, dt);
+    ASSERT_FALSE(arm.fault()) << *arm.fault();
+    check(sp);
+  }
+}
+
 bool points_down(const PumaArm& arm) {
   const Mat3 r = arm.arm_kinematics().forward(arm.joints()).rotation;
   return (r.col(2) - Vec3(0, 0, -1)).norm() < 1e-9;
@@ -69,7 +82,8 @@ TEST(KinematicArm, StopsWithAReasonAtAJointLimitAndHolds) {
     ++steps;
   }
   ASSERT_TRUE(arm.fault());
-  EXPECT_NE(arm.fault()->find("joint 1 (waist) would leave its limits [-20, 20] deg"), std::string::npos) << *arm.fault();
+  EXPECT_NE(arm.fault()->find("joint 1 (waist) would leave its limits [-20, 20] deg"), std::string::npos)
+      << *arm.fault();
   EXPECT_LE(arm.joints()[0], 20 * M_PI / 180);
   const Joints held = arm.joints();
   arm.step(kStart, 1e-3);
@@ -112,15 +126,11 @@ TEST(KinematicArm, WithTheThesisControllerTheCountersGiveTheToolBack) {
   CounterReader reader(*thesis.encoders, arm.counters()->registers());
   const Kinematics nominal(thesis);
   double worst_real = 0, worst_read = 0;
-  constexpr double dt = 4e-3, duration = 1.5;
-  for (double t = dt; t <= duration + 1e-9; t += dt) {
-    const Vec3 sp = line_setpoint(t, duration);
-    arm.step(sp, dt);
-    ASSERT_FALSE(arm.fault()) << *arm.fault();
+  follow_line(arm, [&](const Vec3& sp) {
     worst_real = std::max(worst_real, (arm.tool_position() - sp).norm());
     const Joints theta = thesis.coupling->compensate(reader.read(arm.counters()->registers()), arm.counter_start());
     worst_read = std::max(worst_read, (nominal.forward(thesis.joint_coordinates(theta)).position - sp).norm());
-  }
+  });
   EXPECT_GT(worst_real, 0.1e-3);
   EXPECT_LT(worst_real, 3e-3);
   EXPECT_LT(worst_read, 0.5e-3);  // counter quantisation: about 0.02 deg per count over 0.7 m
@@ -189,15 +199,11 @@ TEST(DynamicArm, TracksAStraightLineAt200MillimetresPerSecondWithinItsTorqueLimi
     DynamicArm arm(model, model, {}, servo);
     ASSERT_FALSE(arm.reset(kStart));
     double worst = 0, highest = 0;
-    constexpr double dt = 4e-3, duration = 1.5;
-    for (double t = dt; t <= duration + 1e-9; t += dt) {
-      const Vec3 sp = line_setpoint(t, duration);
-      arm.step(sp, dt);
-      ASSERT_FALSE(arm.fault()) << *arm.fault();
+    follow_line(arm, [&](const Vec3& sp) {
       worst = std::max(worst, (arm.tool_position() - sp).norm());
       highest = std::max(highest, arm.torques().cwiseAbs().cwiseQuotient(limit).maxCoeff());
       EXPECT_EQ(arm.saturated_time(), 0.0);
-    }
+    });
     EXPECT_LT(worst, ff == Feedforward::inverse_dynamics ? 0.05e-3 : 2e-3);
     EXPECT_GT(highest, 0.05);  // the motors did work
     EXPECT_LT(highest, 1.0);

@@ -1,7 +1,7 @@
 // The controller and the cell emulator in two processes on loopback, as a user runs them: the same
 // synchronisation as simulate, and the faults — either side killed, a burst of bad packets.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -141,8 +141,9 @@ TEST_F(CellLink, TheRobotHoldsWithinTwoPeriodsWhenTheControllerIsKilledDuringSyn
   ASSERT_EQ(emulator_->wait(), 0) << emulator_->output();
   const auto log = emulator_->output();
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(log, m, std::regex("robot stopped in period ([0-9]+) .*last command applied in period "
-                                                   "([0-9]+): no valid command for 2 periods")))
+  ASSERT_TRUE(std::regex_search(log, m,
+                                std::regex("robot stopped in period ([0-9]+) .*last command applied in period "
+                                           "([0-9]+): no valid command for 2 periods")))
       << log;
   // From the period after the last command the robot got no increment (it held); it reported the
   // fault as the third period opened: periods last + 1 and last + 2 had no valid command.

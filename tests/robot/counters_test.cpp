@@ -27,10 +27,14 @@ TEST(Quadrature, TheLeadingChannelRisesFirstAndSetsTheDirection) {
   bool missed = false;
   for (int k = 0; k < 8; ++k) {
     // A pulse train in which A leads is positive motion for joint 1 (lead A), negative for joint 2.
-    EXPECT_EQ(decode_direction(quadrature_state(k, Channel::a), quadrature_state(k + 1, Channel::a), Channel::a, missed), 1);
-    EXPECT_EQ(decode_direction(quadrature_state(k, Channel::a), quadrature_state(k + 1, Channel::a), Channel::b, missed), -1);
-    EXPECT_EQ(decode_direction(quadrature_state(k + 1, Channel::b), quadrature_state(k, Channel::b), Channel::b, missed), -1);
-    EXPECT_EQ(decode_direction(quadrature_state(k, Channel::b), quadrature_state(k, Channel::b), Channel::b, missed), 0);
+    EXPECT_EQ(
+        decode_direction(quadrature_state(k, Channel::a), quadrature_state(k + 1, Channel::a), Channel::a, missed), 1);
+    EXPECT_EQ(
+        decode_direction(quadrature_state(k, Channel::a), quadrature_state(k + 1, Channel::a), Channel::b, missed), -1);
+    EXPECT_EQ(
+        decode_direction(quadrature_state(k + 1, Channel::b), quadrature_state(k, Channel::b), Channel::b, missed), -1);
+    EXPECT_EQ(decode_direction(quadrature_state(k, Channel::b), quadrature_state(k, Channel::b), Channel::b, missed),
+              0);
   }
   EXPECT_FALSE(missed);
   EXPECT_EQ(decode_direction(quadrature_state(0, Channel::a), quadrature_state(2, Channel::a), Channel::a, missed), 0);

@@ -20,7 +20,9 @@ std::vector<Joints> sample(const std::function<double(double, int)>& f, std::siz
 }
 
 TEST(Differentiation, FivePointFormulaIsExactForQuartics) {
-  const auto p = [](double t, int j) { return 0.3 - j * t + (0.5 + j) * t * t - 2.0 * t * t * t + (1.5 - 0.2 * j) * std::pow(t, 4); };
+  const auto p = [](double t, int j) {
+    return 0.3 - j * t + (0.5 + j) * t * t - 2.0 * t * t * t + (1.5 - 0.2 * j) * std::pow(t, 4);
+  };
   const auto v = [](double t, int j) { return -j + 2 * (0.5 + j) * t - 6.0 * t * t + 4 * (1.5 - 0.2 * j) * t * t * t; };
   const auto a = [](double t, int j) { return 2 * (0.5 + j) - 12.0 * t + 12 * (1.5 - 0.2 * j) * t * t; };
   const std::size_t n = 20;

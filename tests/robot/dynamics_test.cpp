@@ -118,7 +118,8 @@ TEST(Dynamics, GravityTorqueIsTheGradientOfPotentialEnergy) {
     chain.frames(q, frames, tool);
     double v = 0;
     for (std::size_t i = 0; i < kJoints; ++i)
-      v += (*model.links)[i].mass * 9.81 * (frames[i] * (chain.link_frame(static_cast<int>(i)) * (*model.links)[i].com)).z();
+      v += (*model.links)[i].mass * 9.81 *
+           (frames[i] * (chain.link_frame(static_cast<int>(i)) * (*model.links)[i].com)).z();
     return v;
   };
   std::mt19937 rng(8);
@@ -168,7 +169,8 @@ TEST(Dynamics, MotorInertiaAndFrictionAreSeparableTerms) {
     const Joints qd = support::random_vector(rng, 3.0), qdd = support::random_vector(rng, 10.0);
     EXPECT_LT(max_abs(with_motor.inverse(q, qd, qdd) - rigid.inverse(q, qd, qdd) - rotor.cwiseProduct(qdd)), 1e-9);
     EXPECT_LT(max_abs(with_motor.inertia(q) - rigid.inertia(q) - Mat6(rotor.asDiagonal())), 1e-12);
-    EXPECT_LT(max_abs(with_friction.inverse(q, qd, qdd) - rigid.inverse(q, qd, qdd) - with_friction.friction(qd)), 1e-9);
+    EXPECT_LT(max_abs(with_friction.inverse(q, qd, qdd) - rigid.inverse(q, qd, qdd) - with_friction.friction(qd)),
+              1e-9);
   }
   // Smoothed Coulomb friction approaches the switching one away from rest and vanishes at rest.
   DynamicsOptions smooth = friction;

@@ -51,7 +51,8 @@ KdlArm::KdlArm(const RobotModel& model, const Payload& payload) {
       chain_.addSegment(offset);
       chain_.addSegment(KDL::Segment(j.name, joint, KDL::Frame::DH(j.a, j.alpha, j.d, 0.0), inertia));
     } else {
-      chain_.addSegment(KDL::Segment("twist", KDL::Joint(KDL::Joint::None), KDL::Frame::DH_Craig1989(j.a, j.alpha, 0.0, 0.0)));
+      chain_.addSegment(
+          KDL::Segment("twist", KDL::Joint(KDL::Joint::None), KDL::Frame::DH_Craig1989(j.a, j.alpha, 0.0, 0.0)));
       chain_.addSegment(offset);
       chain_.addSegment(KDL::Segment(j.name, joint, KDL::Frame(KDL::Vector(0.0, 0.0, j.d)), inertia));
     }

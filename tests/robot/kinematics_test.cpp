@@ -74,10 +74,10 @@ TEST(CorkePuma560, JacobianAtQnMatchesTheToolbox) {
   // jacob0(qn) as the toolbox prints it; the last column is the tool's approach (1, 0, 0).
   Mat6 expected;
   expected << 0.1501, 0.0144, 0.3197, 0, 0, 0,  //
-      0.5963, 0, 0, 0, 0, 0,                     //
-      0, 0.5963, 0.2910, 0, 0, 0,                //
-      0, 0, 0, 0.7071, 0, 1,                     //
-      0, -1, -1, 0, -1, 0,                       //
+      0.5963, 0, 0, 0, 0, 0,                    //
+      0, 0.5963, 0.2910, 0, 0, 0,               //
+      0, 0, 0, 0.7071, 0, 1,                    //
+      0, -1, -1, 0, -1, 0,                      //
       1, 0, 0, -0.7071, 0, 0;
   EXPECT_LT(max_abs(Kinematics(model).jacobian(*model.pose("qn")) - expected), 1e-4);
 }

@@ -45,7 +45,8 @@ std::vector<config::Issue> issues_of(const std::string& text) {
   for (const auto& i : issues)
     if (i.source == "bad.toml" && i.key == key && i.line == line && i.message.find(words) != std::string::npos)
       return ::testing::AssertionSuccess();
-  auto r = ::testing::AssertionFailure() << "no issue " << key << " at line " << line << " with \"" << words << "\"; got:";
+  auto r = ::testing::AssertionFailure() << "no issue " << key << " at line " << line << " with \"" << words
+                                         << "\"; got:";
   for (const auto& i : issues) r << "\n  " << i.to_string();
   return r;
 }

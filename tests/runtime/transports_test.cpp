@@ -40,6 +40,20 @@ bool intact(const Stamped<Payload>& s) { return s.value.checksum == checksum_of(
 
 Stamped<int> stamped(int v, std::uint64_t sequence) { return {v, 0.0, sequence}; }
 
+// read_next gives first, first + 10, … last in turn, and then nothing; returns the last sequence.
+template <class Transport>
+std::uint64_t expect_in_order(Transport& t, int first, int last) {
+  Stamped<int> out;
+  std::uint64_t seen = 0;
+  for (int expected = first; expected <= last; expected += 10) {
+    EXPECT_TRUE(t.read_next(out, seen));
+    EXPECT_EQ(out.value, expected);
+    seen = out.sequence;
+  }
+  EXPECT_FALSE(t.read_next(out, seen));
+  return seen;
+}
+
 constexpr std::uint64_t kStressValues = 1'000'000;
 
 }  // namespace
@@ -83,13 +97,7 @@ TEST(BoundedQueue, RefusesWritesWhenFullAndKeepsOrder) {
   EXPECT_EQ(q.dropped_newest(), 2u);  // 5 and 6 did not fit
   ASSERT_TRUE(q.read_latest(out));
   EXPECT_EQ(out.value, 60);  // the newest written, even though the ring refused it
-  std::uint64_t seen = 0;
-  for (int expected = 10; expected <= 40; expected += 10) {
-    ASSERT_TRUE(q.read_next(out, seen));
-    EXPECT_EQ(out.value, expected);
-    seen = out.sequence;
-  }
-  EXPECT_FALSE(q.read_next(out, seen));
+  std::uint64_t seen = expect_in_order(q, 10, 40);
   q.write(stamped(70, 7));  // room again, across the wrap
   ASSERT_TRUE(q.read_next(out, seen));
   EXPECT_EQ(out.value, 70);
@@ -122,13 +130,7 @@ TEST(OverwritingRing, DropsTheOldestWhenFull) {
   EXPECT_EQ(r.dropped_oldest(), 2u);  // 10 and 20 made room
   ASSERT_TRUE(r.read_latest(out));
   EXPECT_EQ(out.value, 60);
-  std::uint64_t seen = 0;
-  for (int expected = 30; expected <= 60; expected += 10) {
-    ASSERT_TRUE(r.read_next(out, seen));
-    EXPECT_EQ(out.value, expected);
-    seen = out.sequence;
-  }
-  EXPECT_FALSE(r.read_next(out, seen));
+  expect_in_order(r, 30, 60);
   EXPECT_EQ(r.dropped_oldest(), 2u);
 }
 

@@ -22,7 +22,8 @@ RunResult run_cell(const std::string& scenario, std::vector<std::string> extra =
 
 TEST(PumaCell, ExactNominalModelSynchronisesPerfectly) {
   // The controller's IK uses the arm's own model: nothing but the delays, which are compensated.
-  const auto run = run_cell("thesis-cell-100", {"robot.controller_model=puma560", "robot.controller_tool_mm=[0, 0, 156.25]"});
+  const auto run =
+      run_cell("thesis-cell-100", {"robot.controller_model=puma560", "robot.controller_tool_mm=[0, 0, 156.25]"});
   ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
   EXPECT_LT(run.summary.sync_error->max, 0.05e-3);
 }

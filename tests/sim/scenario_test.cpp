@@ -3,9 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <regex>
 
 #include "test_scenarios.hpp"
@@ -38,8 +38,8 @@ std::string at(const std::string& needle, int line_offset = 0) {
 
 // The error text for the thesis scenario edited by a regex replacement, or "" if valid.
 std::string error_after(const std::string& pattern, const std::string& replacement) {
-  const std::string text = std::regex_replace(thesis_text(), std::regex(pattern), replacement,
-                                              std::regex_constants::format_first_only);
+  const std::string text =
+      std::regex_replace(thesis_text(), std::regex(pattern), replacement, std::regex_constants::format_first_only);
   try {
     parse_scenario(text, "edited.toml");
     return {};
@@ -103,8 +103,8 @@ TEST(Scenario, PlantDelayShorterThanSamplePeriod) {
 }
 
 TEST(Scenario, OverridesUseTheScenarioKeys) {
-  const auto s = load_scenario(test_support::scenario_path("thesis-cell-100"),
-                               {"conveyor.speed_mm_s=150", "path.delays=ignored"});
+  const auto s =
+      load_scenario(test_support::scenario_path("thesis-cell-100"), {"conveyor.speed_mm_s=150", "path.delays=ignored"});
   EXPECT_DOUBLE_EQ(s.plant.conveyor.nominal_speed, 0.15);
   EXPECT_EQ(s.controller.path.delays, workcell::control::PathConfig::Delays::ignored);
   EXPECT_EQ(s.controller.model_timing().total_delay, 0.0);
@@ -116,8 +116,6 @@ TEST(Scenario, OverridesUseTheScenarioKeys) {
   }
 }
 
-TEST(Scenario, MissingFile) {
-  EXPECT_THROW(load_scenario("/nonexistent/cell.toml"), workcell::config::Error);
-}
+TEST(Scenario, MissingFile) { EXPECT_THROW(load_scenario("/nonexistent/cell.toml"), workcell::config::Error); }
 
 }  // namespace

@@ -165,7 +165,8 @@ TEST(Simulation, CycleVisitsEveryPhaseInOrder) {
   std::vector<std::string> phases;
   for (const auto& r : run.trace.rows)
     if (phases.empty() || phases.back() != r.phase) phases.emplace_back(r.phase);
-  const std::vector<std::string> expected = {"idle", "acquire", "analyse", "intercept", "synchronise", "return", "done"};
+  const std::vector<std::string> expected = {"idle",        "acquire", "analyse", "intercept",
+                                             "synchronise", "return",  "done"};
   EXPECT_EQ(phases, expected);
 }
 
@@ -191,9 +192,9 @@ TEST(Simulation, WaitingSchemesInterceptFurtherUpstream) {
 TEST(Simulation, ReducedTorqueSynchronisesAfterTheTransition) {
   for (const char* solver : {"exact", "linearised"}) {
     for (double lead : {0.0, 10.0, 50.0}) {
-      const auto run = simulate(ideal_cell(100.0, 200.0,
-                                           {"path.model=reduced-torque", std::string("path.solver=") + solver,
-                                            "path.lead_mm=" + std::to_string(lead)}));
+      const auto run = simulate(ideal_cell(
+          100.0, 200.0,
+          {"path.model=reduced-torque", std::string("path.solver=") + solver, "path.lead_mm=" + std::to_string(lead)}));
       const auto& s = run.summary;
       ASSERT_EQ(s.status, "ok") << s.reason;
       EXPECT_LT(s.sync_error->max, 0.05e-3) << solver << " " << lead;
@@ -212,7 +213,8 @@ TEST(Simulation, ReducedTorqueGivesLessProductiveSpaceThanMinimumTime) {
   const auto mt = simulate(ideal_cell(100.0));
   double previous = *mt.summary.productive_space;
   for (double lead : {0.0, 10.0, 25.0, 50.0}) {
-    const auto rt = simulate(ideal_cell(100.0, 200.0, {"path.model=reduced-torque", "path.lead_mm=" + std::to_string(lead)}));
+    const auto rt =
+        simulate(ideal_cell(100.0, 200.0, {"path.model=reduced-torque", "path.lead_mm=" + std::to_string(lead)}));
     ASSERT_EQ(rt.summary.status, "ok") << rt.summary.reason;
     EXPECT_LT(*rt.summary.productive_space, previous) << lead;
     previous = *rt.summary.productive_space;
@@ -237,8 +239,8 @@ TEST(Simulation, CameraInTheLoopLocatesAndIdentifiesThePart) {
 
 TEST(Simulation, VisionRefusalStopsTheCycleWithItsReason) {
   // One frame cannot hold the whole part: vision refuses and the robot stays home.
-  const auto run = simulate(load_scenario(scenario_path("thesis-cell-camera"),
-                                          {"robot.arm=cartesian-point", "vision.camera.max_frames=1"}));
+  const auto run = simulate(
+      load_scenario(scenario_path("thesis-cell-camera"), {"robot.arm=cartesian-point", "vision.camera.max_frames=1"}));
   EXPECT_EQ(run.summary.status, "refused");
   EXPECT_NE(run.summary.reason.find("vision: "), std::string::npos) << run.summary.reason;
   EXPECT_FALSE(run.summary.interception_time);

@@ -16,8 +16,9 @@ inline std::string scenario_path(const std::string& name) {
 // model error).
 // The plant errors of the thesis's cell switched off (ideal_cell keeps the scenario's arm otherwise).
 inline const std::vector<std::string>& no_plant_errors() {
-  static const std::vector<std::string> o = {"motion_controller.alter_quantum_mm=0.000001", "belt_encoder.resolution_mm=0.0001",
-                                             "conveyor.regulation_error_pct=0", "motion_controller.preparatory_delay_ms=67.3",
+  static const std::vector<std::string> o = {"motion_controller.alter_quantum_mm=0.000001",
+                                             "belt_encoder.resolution_mm=0.0001", "conveyor.regulation_error_pct=0",
+                                             "motion_controller.preparatory_delay_ms=67.3",
                                              "motion_controller.scale_error_pct=0"};
   return o;
 }
@@ -26,11 +27,14 @@ inline Scenario ideal_cell(double belt_speed_mm_s, double robot_speed_mm_s = 200
                            std::vector<std::string> extra = {}) {
   std::vector<std::string> o = {"conveyor.speed_mm_s=" + std::to_string(belt_speed_mm_s),
                                 "path.robot_speed_mm_s=" + std::to_string(robot_speed_mm_s),
-                                "motion_controller.alter_quantum_mm=0.000001", "belt_encoder.resolution_mm=0.0001",
-                                "robot.arm=cartesian-point", "conveyor.regulation_error_pct=0",
-                                "motion_controller.preparatory_delay_ms=67.3", "motion_controller.scale_error_pct=0"};
+                                "motion_controller.alter_quantum_mm=0.000001",
+                                "belt_encoder.resolution_mm=0.0001",
+                                "robot.arm=cartesian-point",
+                                "conveyor.regulation_error_pct=0",
+                                "motion_controller.preparatory_delay_ms=67.3",
+                                "motion_controller.scale_error_pct=0"};
   o.insert(o.end(), extra.begin(), extra.end());
   return load_scenario(scenario_path("thesis-cell-100"), o);
 }
 
-}  // namespace workcell::sim::testing
+}  // namespace workcell::sim::test_support

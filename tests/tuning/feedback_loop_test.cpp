@@ -15,7 +15,8 @@ using namespace workcell;
 namespace {
 
 sim::RunResult run(const std::string& scenario, std::vector<std::string> overrides = {}) {
-  return sim::simulate(sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/" + scenario + ".toml", overrides));
+  return sim::simulate(
+      sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/" + scenario + ".toml", overrides));
 }
 
 // Mean of the true x error over a third of the synchronisation (0, 1, 2).
@@ -52,7 +53,8 @@ TEST_P(TunedPi, RippleWithinHalfAMillimetreOffsetWithinPointTwo) {
   EXPECT_LE(e.max, 0.7e-3) << model << " " << speed;
 }
 INSTANTIATE_TEST_SUITE_P(Thesis, TunedPi,
-                         ::testing::Combine(::testing::Values("minimum-time", "reduced-torque"), ::testing::Values(100.0, 150.0)));
+                         ::testing::Combine(::testing::Values("minimum-time", "reduced-torque"),
+                                            ::testing::Values(100.0, 150.0)));
 
 TEST(FeedbackLoop, ProportionalOnlyLeavesAnOffset) {
   // Fig. 5.3: P removes part of the error; only the integral action removes the offset.
@@ -83,7 +85,8 @@ TEST(FeedbackLoop, NeverDrivesACommandBeyondTheRobotsLimits) {
   for (std::size_t i = 1; i < tr.rows.size(); ++i) {
     EXPECT_LE(std::abs(tr.rows[i].values[out]), 20.0 + 1e-9);
     EXPECT_LE(std::abs(tr.rows[i].values[cmd] - tr.rows[i - 1].values[cmd]), 1000.0 * 0.0288 + 1e-6);
-    if (std::string_view(tr.rows[i].phase) == "synchronise" && std::string_view(tr.rows[i - 1].phase) == "synchronise") {
+    if (std::string_view(tr.rows[i].phase) == "synchronise" &&
+        std::string_view(tr.rows[i - 1].phase) == "synchronise") {
       EXPECT_LE(std::abs(tr.rows[i].values[out] - tr.rows[i - 1].values[out]), 1.0 + 1e-9);
     }
   }

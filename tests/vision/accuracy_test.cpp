@@ -47,8 +47,8 @@ TEST(Accuracy, CentroidOrientationAndIdentityOverAThousandPosesPerPart) {
       const BeltPose pose = test::random_pose(part, config.camera, rng);
       const auto r = station.observe(p, pose, 150.0, static_cast<std::uint64_t>(i));
       const StationSighting* s = r.best();
-      ASSERT_NE(s, nullptr) << part.name() << " pose " << i << " refused: "
-                            << (r.refusals.empty() ? "" : r.refusals.front().detail);
+      ASSERT_NE(s, nullptr) << part.name() << " pose " << i
+                            << " refused: " << (r.refusals.empty() ? "" : r.refusals.front().detail);
       if (s->part_index != static_cast<int>(p)) continue;
       ++correct;
       du.push_back(s->along_mm - pose.along_mm);
@@ -56,8 +56,8 @@ TEST(Accuracy, CentroidOrientationAndIdentityOverAThousandPosesPerPart) {
       dtheta.push_back(std::remainder(s->theta_rad - pose.theta_rad, part.symmetry_rad()));
       // The thesis's operational phase on the same silhouette: image angle → belt angle.
       const double lut_image = table.match(s->image.parameters, 4).theta_rad;
-      lut.deg.push_back(std::abs(std::remainder(-std::numbers::pi / 2 - lut_image - pose.theta_rad,
-                                                part.symmetry_rad())) / kDeg);
+      lut.deg.push_back(
+          std::abs(std::remainder(-std::numbers::pi / 2 - lut_image - pose.theta_rad, part.symmetry_rad())) / kDeg);
     }
     const double lut_rms = test::rms(lut.deg);
     std::printf("%-18s %6.3fmm %6.3fmm %7.3f° %7.1f%% | %27.1f° %5.1f° %5.1f°\n", part.name().c_str(), test::rms(du),

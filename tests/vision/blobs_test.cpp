@@ -29,9 +29,8 @@ std::vector<BinaryImage> test_images() {
       Renderer renderer(rc);
       const Part& part = library().parts()[static_cast<std::size_t>(k) % library().parts().size()];
       const Vec2 scale(265.0 / 128, 46.0 / 64);
-      renderer.render(part,
-                      image_placement(Vec2(u(rng) * width * scale.x(), 30 + u(rng) * 60), 6.28 * u(rng), scale), 7,
-                      image);
+      renderer.render(part, image_placement(Vec2(u(rng) * width * scale.x(), 30 + u(rng) * 60), 6.28 * u(rng), scale),
+                      7, image);
       if (k >= 3) {  // random clutter of every density
         const double density = 0.15 * (k - 2);
         for (int y = 0; y < image.height(); ++y)
@@ -128,7 +127,8 @@ TEST(Blobs, CircumscribingRectangleAgreesWithOpenCV) {
     for (int y = 0; y < 160; ++y)
       for (int x = 0; x < 160; ++x)
         if (image.get(x, y))
-          for (int c = 0; c < 4; ++c) corners.emplace_back(static_cast<float>(x + c % 2), static_cast<float>(y + c / 2));
+          for (int c = 0; c < 4; ++c)
+            corners.emplace_back(static_cast<float>(x + c % 2), static_cast<float>(y + c / 2));
     const cv::RotatedRect oracle = cv::minAreaRect(corners);
     const Rectangle& ours = result.parts.front().circumscribing;
     EXPECT_NEAR(ours.size_mm.x() * ours.size_mm.y(), oracle.size.area(), 1e-4 * oracle.size.area()) << part.name();

@@ -66,17 +66,15 @@ TEST(Refusals, PartsTouchingOrOverlapping) {
     return analyzer.analyze(image);
   };
   // Two rectangles end to end with 3 mm of overlap; an L-bracket lying across a keyed disc.
-  const auto touching =
-      scene({{"rectangle", {90, 40}}, {"rectangle", {167, 40}}, {"keyed-disc", {120, 150}}, {"l-bracket", {140, 160}}},
-            0.0);
+  const auto touching = scene(
+      {{"rectangle", {90, 40}}, {"rectangle", {167, 40}}, {"keyed-disc", {120, 150}}, {"l-bracket", {140, 160}}}, 0.0);
   EXPECT_TRUE(touching.parts.empty());
   ASSERT_EQ(touching.refusals.size(), 2u);
   for (const auto& f : touching.refusals) EXPECT_EQ(f.reason, RefusalReason::parts_touching) << f.detail;
 
   // Apart, the same parts are each found.
-  const auto apart =
-      scene({{"rectangle", {60, 40}}, {"rectangle", {200, 40}}, {"keyed-disc", {60, 150}}, {"l-bracket", {200, 150}}},
-            0.0);
+  const auto apart = scene(
+      {{"rectangle", {60, 40}}, {"rectangle", {200, 40}}, {"keyed-disc", {60, 150}}, {"l-bracket", {200, 150}}}, 0.0);
   EXPECT_TRUE(apart.refusals.empty());
   ASSERT_EQ(apart.parts.size(), 4u);
   EXPECT_EQ(apart.parts[0].identity, "rectangle");

@@ -128,11 +128,13 @@ TEST(Station, ParallaxOfThePartsTopFaceIsCorrected) {
   }
   // Across frames each frame magnifies about its own axis: corrected too (the top face loses a
   // strip 46·(1 − 1/k) mm wide at each seam, which no frame sees).
-  CameraStation high([] {
-    StationConfig c;
-    c.camera.height_mm = 1500;
-    return c;
-  }(), PartsLibrary(parts));
+  CameraStation high(
+      [] {
+        StationConfig c;
+        c.camera.height_mm = 1500;
+        return c;
+      }(),
+      PartsLibrary(parts));
   const auto r = high.observe("block", {-20, 60, std::numbers::pi / 2}, 150, 1);
   ASSERT_EQ(r.frames, 2);
   ASSERT_NE(r.best(), nullptr);

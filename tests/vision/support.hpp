@@ -49,8 +49,8 @@ inline std::vector<Part> strangers() {
   s.emplace_back("hexagon", 60, 4, std::vector<Outline>{regular(6, 33)});
   s.emplace_back("ellipse", 180, 4, std::vector<Outline>{regular(96, 1, 40, 25)});
   s.emplace_back("cross", 90, 4,
-                 std::vector<Outline>{polygon({-11, -35, 11, -35, 11, -11, 35, -11, 35, 11, 11, 11, 11, 35, -11, 35,
-                                               -11, 11, -35, 11, -35, -11, -11, -11})});
+                 std::vector<Outline>{polygon({-11, -35, 11,  -35, 11,  -11, 35,  -11, 35,  11,  11,  11,
+                                               11,  35,  -11, 35,  -11, 11,  -35, 11,  -35, -11, -11, -11})});
   s.emplace_back("rectangle-70x46", 180, 4, std::vector<Outline>{polygon({0, 0, 70, 0, 70, 46, 0, 46})});
   s.emplace_back("plain-disc", 360, 6, std::vector<Outline>{Outline::circle({0, 0}, 34)});
   s.emplace_back("u-channel", 360, 4,

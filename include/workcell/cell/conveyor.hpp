@@ -18,12 +18,12 @@ struct ConveyorConfig {
   enum class Profile { constant, steps, stop_restart };
   double nominal_speed = 0.1;  // m/s
   Profile profile = Profile::constant;
-  std::vector<SpeedStep> steps;  // Profile::steps, sorted by time
-  double stop_time = 0.0;        // Profile::stop_restart: t_a of fig. 4.21
-  double restart_time = 0.0;     // and t_b
-  double ripple_amplitude = 0.0;  // m/s, sinusoidal ripple on the speed
-  double ripple_period = 1.0;     // s
-  double regulation_error = 0.0;  // 1-sigma relative speed error of the drive (0.01 = 1 %)
+  std::vector<SpeedStep> steps;           // Profile::steps, sorted by time
+  double stop_time = 0.0;                 // Profile::stop_restart: t_a of fig. 4.21
+  double restart_time = 0.0;              // and t_b
+  double ripple_amplitude = 0.0;          // m/s, sinusoidal ripple on the speed
+  double ripple_period = 1.0;             // s
+  double regulation_error = 0.0;          // 1-sigma relative speed error of the drive (0.01 = 1 %)
   double regulation_time_constant = 0.5;  // s, correlation time of that error
   double max_acceleration = std::numeric_limits<double>::infinity();  // m/s^2; inf: speed changes abruptly
   std::uint64_t seed = 1;
@@ -38,7 +38,7 @@ class Conveyor {
   void advance(double t_next);
   double time() const { return time_; }
   double position() const { return position_; }  // m of belt travel since the start
-  double speed() const { return speed_; }         // m/s, true belt speed now
+  double speed() const { return speed_; }        // m/s, true belt speed now
   // The speed the profile asks for at time t (before regulation error and acceleration limit).
   double profile_speed(double t) const;
 

@@ -8,14 +8,14 @@
 namespace workcell::cell {
 
 struct WorkpieceConfig {
-  double start_x = -1.0;  // m, cell-frame x of the centroid at t = 0 (upstream of the detector)
-  double lateral = 0.0;   // m, Y_c: centroid offset from the belt centreline (cell +y)
-  double height = 0.0;    // m, Z_d: height of the effector's target above the belt surface
-  double theta = 0.0;     // rad, orientation on the belt
-  double length = 0.1;    // m, extent along the belt (sets the number of camera frames)
-  double width = 0.05;    // m, extent across the belt
+  double start_x = -1.0;         // m, cell-frame x of the centroid at t = 0 (upstream of the detector)
+  double lateral = 0.0;          // m, Y_c: centroid offset from the belt centreline (cell +y)
+  double height = 0.0;           // m, Z_d: height of the effector's target above the belt surface
+  double theta = 0.0;            // rad, orientation on the belt
+  double length = 0.1;           // m, extent along the belt (sets the number of camera frames)
+  double width = 0.05;           // m, extent across the belt
   double leading_extent = 0.05;  // m, from the centroid to the part's most downstream point
-  std::string part;       // name in the parts library (what the camera sees), "" for a plain box
+  std::string part;              // name in the parts library (what the camera sees), "" for a plain box
 };
 
 // A part fixed to the belt: its cell-frame position follows the belt's travel exactly

@@ -87,9 +87,9 @@ class Table {
   std::optional<std::vector<double>> optional_numbers(std::string_view key, std::size_t count, Range range,
                                                       std::string_view unit = {});
 
-  Table table(std::string_view key);                         // required sub-table
+  Table table(std::string_view key);                          // required sub-table
   std::optional<Table> optional_table(std::string_view key);  // absent: nullopt
-  std::vector<Table> tables(std::string_view key);           // array of tables; absent: empty
+  std::vector<Table> tables(std::string_view key);            // array of tables; absent: empty
 
   // Marks keys as known without reading them: keys that another reader of the same file uses (a
   // scenario's run settings, in a design cell). Their values are not checked, and a sub-table among

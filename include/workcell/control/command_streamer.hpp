@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <optional>
 
-#include "workcell/geometry/vector.hpp"
 #include "workcell/control/reason.hpp"
+#include "workcell/geometry/vector.hpp"
 #include "workcell/plant/ports.hpp"
 
 namespace workcell::control {
@@ -19,8 +19,8 @@ class CommandStreamer {
   CommandStreamer(plant::RobotPort& port, const Vec3& start);
 
   struct Result {
-    bool sent = false;     // an increment (possibly zero) reached the robot
-    bool clipped = false;  // limited to the port's maximum increment
+    bool sent = false;              // an increment (possibly zero) reached the robot
+    bool clipped = false;           // limited to the port's maximum increment
     std::optional<Reason> problem;  // why nothing (or less) was sent
   };
   Result send(const Vec3& increment);

@@ -32,9 +32,9 @@ struct Envelope {
 // Where the robot waits for the part (appendix J, 3.1–3.3). Each is a policy of the supervisor over
 // the same path models.
 enum class ControlScheme {
-  home_intercept = 1,      // wait at home; intercept once the analysis is done
+  home_intercept = 1,        // wait at home; intercept once the analysis is done
   wait_after_detection = 2,  // on detection, move to the waiting position; intercept from there
-  wait_at_limit = 3,       // wait at the waiting position (the upstream limit) from the start, and return there
+  wait_at_limit = 3,         // wait at the waiting position (the upstream limit) from the start, and return there
 };
 
 struct CycleConfig {
@@ -50,9 +50,9 @@ struct CycleConfig {
 // Published every sample.
 struct CycleStatus {
   CyclePhase phase = CyclePhase::idle;
-  Vec3 command = Vec3::Zero();   // p_r[k] after this sample's increment (the path task's, unquantised)
-  std::optional<Vec3> part;      // p_w[k] when the part is known
-  double belt_speed = 0.0;       // v_c[k] as measured
+  Vec3 command = Vec3::Zero();  // p_r[k] after this sample's increment (the path task's, unquantised)
+  std::optional<Vec3> part;     // p_w[k] when the part is known
+  double belt_speed = 0.0;      // v_c[k] as measured
 };
 
 // What happened in the cycle, for the summary.

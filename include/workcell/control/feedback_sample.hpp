@@ -9,7 +9,7 @@ struct FeedbackSample {
   double error = 0.0;        // e_x = p_w − x_act, m
   double output = 0.0;       // u[k], m: the position offset the path task should hold
   Vec3 actual = Vec3::Zero();
-  bool active = false;       // the loop is closed (synchronising)
+  bool active = false;  // the loop is closed (synchronising)
 };
 
 }  // namespace workcell::control

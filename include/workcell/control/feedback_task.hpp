@@ -27,7 +27,7 @@ struct FeedbackConfig {
   double sample_period = 0.0288;  // s
   // The loop closes this long after synchronisation starts in the path task: the effector reaches
   // the first synchronisation command τa later, before that the error is the approach itself.
-  double engage_after = 0.0961;   // s
+  double engage_after = 0.0961;  // s
 };
 
 class FeedbackTask final : public Task {
@@ -56,7 +56,7 @@ class FeedbackTask final : public Task {
   std::optional<double> synchronising_since_;
   bool was_active_ = false;
   std::optional<FeedbackSample> pending_;  // computed in the last release, published in this one
-  double offset_ = 0.0;  // the offset handed to the path task: u[k] through the slew limit
+  double offset_ = 0.0;                    // the offset handed to the path task: u[k] through the slew limit
   Channel<FeedbackSample> output_;
 };
 

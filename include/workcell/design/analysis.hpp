@@ -14,22 +14,22 @@ namespace workcell::design {
 
 // Times from the detection (s), positions in the cell frame (m).
 struct CycleTiming {
-  double analysis_time = 0.0;     // t_im: the analysis result is ready
-  double activation_time = 0.0;   // the controller acts on it (its next sample)
+  double analysis_time = 0.0;          // t_im: the analysis result is ready
+  double activation_time = 0.0;        // the controller acts on it (its next sample)
   Vec3 start_position = Vec3::Zero();  // where the interception starts from
-  double hold_time = 0.0;         // held there: the part could only be met upstream of the envelope
-  double departure_time = 0.0;    // the effector leaves start_position (activation + hold + τd)
-  double intercept_time = 0.0;    // t_m: departure to interception
-  double free_interception_x = 0.0;  // where it would meet the part without holding
+  double hold_time = 0.0;              // held there: the part could only be met upstream of the envelope
+  double departure_time = 0.0;         // the effector leaves start_position (activation + hold + τd)
+  double intercept_time = 0.0;         // t_m: departure to interception
+  double free_interception_x = 0.0;    // where it would meet the part without holding
   double interception_x = 0.0;
-  double intercept_distance = 0.0;   // d_m: interception_x from the camera
-  double approach_time = 0.0;        // t_ap (16)
-  double arrival_time = 0.0;         // t_arr = t_m + t_ap (16)
-  double synchronisation_time = 0.0; // t_oy: interception to the downstream limit (6)
-  double productive_time = 0.0;      // t_w = t_oy − t_ap (22)
-  double idle_time = 0.0;            // t_id = (L1 − d_m,free)/V_c when over-sized (25), else 0
-  double return_time = 0.0;          // downstream limit back to the rest position
-  double cycle_time = 0.0;           // detection to back at rest
+  double intercept_distance = 0.0;    // d_m: interception_x from the camera
+  double approach_time = 0.0;         // t_ap (16)
+  double arrival_time = 0.0;          // t_arr = t_m + t_ap (16)
+  double synchronisation_time = 0.0;  // t_oy: interception to the downstream limit (6)
+  double productive_time = 0.0;       // t_w = t_oy − t_ap (22)
+  double idle_time = 0.0;             // t_id = (L1 − d_m,free)/V_c when over-sized (25), else 0
+  double return_time = 0.0;           // downstream limit back to the rest position
+  double cycle_time = 0.0;            // detection to back at rest
   // When the rest position must be free for the next part: the activation (schemes 1, 3) or the
   // detection (scheme 2, which leaves for the waiting position then).
   double busy_from = 0.0;
@@ -37,8 +37,8 @@ struct CycleTiming {
 
 // The cycle's values over D (lengths) and D/V_c (times), as the paper plots them.
 struct Normalised {
-  double mu = 0, r_im = 0, r_yom = 0, r_zom = 0, r_m = 0, r_dm = 0, r_1 = 0, r_0 = 0, r_ap = 0, r_arr = 0,
-         r_w = 0, r_id = 0;
+  double mu = 0, r_im = 0, r_yom = 0, r_zom = 0, r_m = 0, r_dm = 0, r_1 = 0, r_0 = 0, r_ap = 0, r_arr = 0, r_w = 0,
+         r_id = 0;
 };
 
 struct Cycle {

@@ -48,19 +48,19 @@ struct ControllerDelays {
 
 struct Cell {
   std::string name, description, source;
-  double belt_speed = 0.3;    // V_c, m/s
-  double camera_x = -0.79;    // m, the camera station's line
-  double part_offset = 0.0;   // m, the part's target point downstream of the station line at the detection
+  double belt_speed = 0.3;   // V_c, m/s
+  double camera_x = -0.79;   // m, the camera station's line
+  double part_offset = 0.0;  // m, the part's target point downstream of the station line at the detection
   VisionTiming vision;
   Vec3 home = Vec3(0.21, 0.3, -0.1);  // m
-  double target_y = 0.3;      // the effector's target on the part: across the belt, m
-  double target_z = -0.1;     // and its height, m
-  double approach_height = 0.0;  // z_m: the interception ends this far above the target (0: at it)
-  double approach_speed = 0.0;   // v_z2, the descent to the target while synchronised, m/s
-  double robot_speed = 0.6;      // V_r during the interception, m/s
-  double return_speed = 0.2;     // point-to-point moves (return, go to the waiting position), m/s
-  double return_acceleration = 1.0;  // m/s²
-  double upstream_limit = -0.62;     // m, cell-frame x of the working envelope's limits
+  double target_y = 0.3;              // the effector's target on the part: across the belt, m
+  double target_z = -0.1;             // and its height, m
+  double approach_height = 0.0;       // z_m: the interception ends this far above the target (0: at it)
+  double approach_speed = 0.0;        // v_z2, the descent to the target while synchronised, m/s
+  double robot_speed = 0.6;           // V_r during the interception, m/s
+  double return_speed = 0.2;          // point-to-point moves (return, go to the waiting position), m/s
+  double return_acceleration = 1.0;   // m/s²
+  double upstream_limit = -0.62;      // m, cell-frame x of the working envelope's limits
   double downstream_limit = 0.61;
   Scheme scheme = Scheme::home;
   std::optional<double> waiting_fraction;  // scheme 2/3: waiting position as d/D from the camera...

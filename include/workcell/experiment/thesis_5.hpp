@@ -11,7 +11,7 @@
 namespace workcell::experiment {
 
 struct Thesis5Options {
-  std::filesystem::path cell;  // default: scenarios/thesis-cell-feedback.toml
+  std::filesystem::path cell;                    // default: scenarios/thesis-cell-feedback.toml
   std::vector<double> belt_speeds = {100, 150};  // mm/s
 };
 

@@ -11,9 +11,9 @@
 namespace workcell::feedback {
 
 struct PidGains {
-  double kc = 0.0;  // proportional gain
+  double kc = 0.0;                                      // proportional gain
   double ti = std::numeric_limits<double>::infinity();  // integral time, s (inf: no integral action)
-  double td = 0.0;  // derivative time, s
+  double td = 0.0;                                      // derivative time, s
 };
 
 struct PidLimits {

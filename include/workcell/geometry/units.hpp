@@ -4,8 +4,8 @@
 
 namespace workcell::units {
 
-constexpr double mm = 1e-3;   // metres per millimetre
-constexpr double ms = 1e-3;   // seconds per millisecond
+constexpr double mm = 1e-3;                       // metres per millimetre
+constexpr double ms = 1e-3;                       // seconds per millisecond
 constexpr double deg = std::numbers::pi / 180.0;  // radians per degree
 
 constexpr double to_mm(double metres) { return metres / mm; }

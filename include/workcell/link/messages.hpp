@@ -173,9 +173,9 @@ struct CameraFrame {
 // the controller's record (trace and summary). A real cell sends none; nothing controls with it.
 struct CellTruth {
   static constexpr MessageType kType = MessageType::cell_truth;
-  std::uint64_t sample_time_ns = 0;  // the cell's CLOCK_MONOTONIC of this step
-  double belt_position = 0.0;        // m of true belt travel
-  double belt_speed = 0.0;           // m/s
+  std::uint64_t sample_time_ns = 0;     // the cell's CLOCK_MONOTONIC of this step
+  double belt_position = 0.0;           // m of true belt travel
+  double belt_speed = 0.0;              // m/s
   std::array<double, 3> part_target{};  // m, cell frame: the part's true target point
   std::array<double, 3> effector{};     // m, cell frame: the arm's true tool position
   bool operator==(const CellTruth&) const = default;

@@ -44,8 +44,8 @@ class LinearisedEllipticE {
   std::vector<double> rms_relative_error(double phi) const;
 
  private:
-  std::vector<double> bounds_;             // θ boundaries
-  std::vector<std::vector<Line>> table_;   // [φ degree 0..90][segment]
+  std::vector<double> bounds_;            // θ boundaries
+  std::vector<std::vector<Line>> table_;  // [φ degree 0..90][segment]
 };
 
 inline double ellipse_arc_rate(double a, double b, double beta) {

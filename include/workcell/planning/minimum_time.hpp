@@ -12,10 +12,10 @@ namespace workcell::planning {
 // Solution of the interception equation (4.5)–(4.8): the time T = m[k]·τs after which a robot
 // moving at V_r meets a part now at relative position C (C1 along the belt) moving at v_c along x.
 struct InterceptSolution {
-  std::optional<double> time;  // T, s; empty when no real, positive root exists
+  std::optional<double> time;      // T, s; empty when no real, positive root exists
   std::optional<Refusal> refusal;  // why not (appendix D)
-  double speed_ratio = 0.0;    // r = V_r / v_c (appendix D)
-  double g = 0.0;              // 1 + (r² − 1)·f of (D.3); a real root needs g ≥ 0 when r < 1
+  double speed_ratio = 0.0;        // r = V_r / v_c (appendix D)
+  double g = 0.0;                  // 1 + (r² − 1)·f of (D.3); a real root needs g ≥ 0 when r < 1
 };
 InterceptSolution solve_intercept(const Vec3& c, double belt_speed, double robot_speed);
 

@@ -33,10 +33,10 @@ struct PathInput {
 enum class Phase { intercept, transition, synchronise };
 
 struct PathStep {
-  Vec3 increment = Vec3::Zero();  // r[k], m
-  Phase phase = Phase::intercept;  // the phase this increment belongs to
-  bool interception_completed = false;  // this increment is the last of the interception
-  std::optional<Refusal> refusal;  // no path exists (then increment is zero)
+  Vec3 increment = Vec3::Zero();          // r[k], m
+  Phase phase = Phase::intercept;         // the phase this increment belongs to
+  bool interception_completed = false;    // this increment is the last of the interception
+  std::optional<Refusal> refusal;         // no path exists (then increment is zero)
   double predicted_intercept_time = 0.0;  // m[k]·τs, s (interception phase only)
 };
 

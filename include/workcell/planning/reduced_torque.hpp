@@ -30,16 +30,16 @@ struct ReducedTorqueConfig {
 
 // The interception geometry at one sample, relative to the start A.
 struct EllipseProblem {
-  double c1 = 0.0;         // C1[k] (4.20 with erratum 1): the part's predicted x + s − A.x, m
-  double y_mo = 0.0;       // y_m − y_0, m
-  double z_mo = 0.0;       // z_m − z_0, m (negative: B′ below A)
-  double beta = 0.0;       // angle ∠DIB′ of the current point D, rad (π/2 at A)
-  double belt_speed = 0.0; // v_c[k]
+  double c1 = 0.0;          // C1[k] (4.20 with erratum 1): the part's predicted x + s − A.x, m
+  double y_mo = 0.0;        // y_m − y_0, m
+  double z_mo = 0.0;        // z_m − z_0, m (negative: B′ below A)
+  double beta = 0.0;        // angle ∠DIB′ of the current point D, rad (π/2 at A)
+  double belt_speed = 0.0;  // v_c[k]
   double robot_speed = 0.0;
 };
 
 struct EllipseSolution {
-  std::optional<double> x_vo;  // x_v − x_0, m
+  std::optional<double> x_vo;      // x_v − x_0, m
   std::optional<Refusal> refusal;  // why none
 };
 
@@ -73,9 +73,9 @@ class ReducedTorqueModel final : public PathModel {
   ReducedTorqueConfig config_;
   std::shared_ptr<const LinearisedEllipticE> linearised_;
   Stage stage_ = Stage::intercept;
-  std::optional<Vec3> start_;  // A: the command when the interception began
+  std::optional<Vec3> start_;           // A: the command when the interception began
   double beta_ = std::numbers::pi / 2;  // angle of the current command on the ellipse (π/2 at A)
-  double velocity_x_ = 0.0;    // transition: the command's x velocity
+  double velocity_x_ = 0.0;             // transition: the command's x velocity
   std::optional<SolverComparison> first_;
 };
 

@@ -20,8 +20,8 @@ struct PathSettings {
 };
 
 struct PathModelType {
-  std::string_view name;          // as in scenario files: path.model
-  bool elliptical = false;        // reads lead, solver and segments
+  std::string_view name;    // as in scenario files: path.model
+  bool elliptical = false;  // reads lead, solver and segments
   std::unique_ptr<PathModel> (*make)(const PathSettings& settings, const ControllerTiming& timing);
 };
 

@@ -42,10 +42,10 @@ class MotionController {
   const Vec3& point(std::int64_t k) const;  // p[k]; before the first kept point, the last one dropped
   MotionControllerConfig config_;
   Vec3 start_;
-  Vec3 before_first_;  // p[first_ - 1]: the start, or the newest point dropped from the history
-  std::deque<Vec3> points_;   // p[first_ .. first_ + size - 1]
+  Vec3 before_first_;        // p[first_ - 1]: the start, or the newest point dropped from the history
+  std::deque<Vec3> points_;  // p[first_ .. first_ + size - 1]
   std::int64_t first_ = 0;
-  std::int64_t open_ = -1;    // index of the open sample
+  std::int64_t open_ = -1;  // index of the open sample
 };
 
 }  // namespace workcell::plant

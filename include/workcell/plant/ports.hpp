@@ -69,11 +69,11 @@ struct FrameAnalysis {
   bool found = false;  // a part was identified and located
   // The effector's target on the part at the first frame: centroid x, y and Z_d (cell frame, m).
   Vec3 position = Vec3::Zero();
-  std::int64_t belt_counts = 0;  // belt encoder reading at the first frame
-  double theta = 0.0;            // rad, orientation on the belt
-  double symmetry = 0.0;         // rad, orientation is reported modulo this (0: none)
-  PartName identity;             // library name, "unknown", or "ground-truth"
-  double confidence = 1.0;       // 0..1
+  std::int64_t belt_counts = 0;                                    // belt encoder reading at the first frame
+  double theta = 0.0;                                              // rad, orientation on the belt
+  double symmetry = 0.0;                                           // rad, orientation is reported modulo this (0: none)
+  PartName identity;                                               // library name, "unknown", or "ground-truth"
+  double confidence = 1.0;                                         // 0..1
   vision::RefusalReason refusal = vision::RefusalReason::no_part;  // when not found
   int frames = 1;                  // frames the part needs (each l_f of belt travel after the first)
   std::vector<double> processing;  // s, analysis time of each frame (filled once per part)
@@ -86,7 +86,7 @@ class CameraPort {
  public:
   virtual ~CameraPort() = default;
   struct DetectorEvent {
-    double time = 0.0;          // s
+    double time = 0.0;           // s
     double belt_position = 0.0;  // m of belt travel at the event, as the frame trigger counts it
   };
   // The detector's event, on the step it happens.

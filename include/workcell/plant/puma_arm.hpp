@@ -1,10 +1,9 @@
 #pragma once
-// PUMA 560 arms for the simulated plant (built on the robot module). The motion controller turns each Cartesian tool setpoint
-// into joints with the inverse kinematics of its nominal model (`controller`), keeping the tool
-// orientation it had at reset (pointing down) and the posture chosen there, and taking the solution
-// nearest the previous joints; the physical arm (`arm`) then moves: exactly (KinematicArm) or
-// through per-joint servos and its dynamics (DynamicArm). Both models must use the same joint
-// coordinates (docs/robot.md).
+// PUMA 560 arms for the simulated plant (built on the robot module). The motion controller turns each Cartesian tool
+// setpoint into joints with the inverse kinematics of its nominal model (`controller`), keeping the tool orientation it
+// had at reset (pointing down) and the posture chosen there, and taking the solution nearest the previous joints; the
+// physical arm (`arm`) then moves: exactly (KinematicArm) or through per-joint servos and its dynamics (DynamicArm).
+// Both models must use the same joint coordinates (docs/robot.md).
 #include <array>
 #include <optional>
 #include <string>
@@ -103,7 +102,7 @@ struct ServoOptions {
   double period = 1e-3;           // s, servo and integration step (the thesis's servo boards: 0.876 ms)
   double natural_frequency = 60;  // rad/s of each joint loop, against its inertia at reset
   double damping = 1.0;
-  double integral_time = 0.1;     // s
+  double integral_time = 0.1;  // s
   // Model-based feedforward from the arm's dynamics without the payload (the servo does not know it).
   Feedforward feedforward = Feedforward::inverse_dynamics;
   double saturation_fault_time = 0.1;  // s of uninterrupted saturation that stops the arm

@@ -20,7 +20,7 @@
 namespace workcell::remote {
 
 struct EmulatorOptions {
-  link::LoopbackAddress listen;                        // 127.0.0.1:PORT (0: any free port)
+  link::LoopbackAddress listen;  // 127.0.0.1:PORT (0: any free port)
   std::uint16_t command_timeout_periods = 2;
   std::chrono::milliseconds wait_for_controller{30'000};
   // After the controller's Bye, or this long without a packet from it once it faulted, the
@@ -31,17 +31,17 @@ struct EmulatorOptions {
 };
 
 struct EmulatorReport {
-  link::LinkCounters counters;        // of every datagram from the controller
-  std::uint64_t periods = 0;          // robot states sent
+  link::LinkCounters counters;  // of every datagram from the controller
+  std::uint64_t periods = 0;    // robot states sent
   std::uint64_t commands_applied = 0;
-  std::uint64_t commands_missed = 0;  // periods that ended without a valid command
-  std::uint64_t commands_late = 0;    // valid packets answering an older state: dropped
-  std::uint64_t commands_refused = 0; // over the speed limit: the robot held
+  std::uint64_t commands_missed = 0;                 // periods that ended without a valid command
+  std::uint64_t commands_late = 0;                   // valid packets answering an older state: dropped
+  std::uint64_t commands_refused = 0;                // over the speed limit: the robot held
   std::optional<std::uint64_t> last_command_period;  // the robot period of the last command applied
   std::optional<std::uint64_t> stop_period;          // the robot period in which it stopped
-  bool command_timeout = false;       // the robot stopped: no valid command for N periods
-  std::optional<double> timeout_time; // s of cell time, when it stopped
-  std::string end;                    // why the emulator ended
+  bool command_timeout = false;                      // the robot stopped: no valid command for N periods
+  std::optional<double> timeout_time;                // s of cell time, when it stopped
+  std::string end;                                   // why the emulator ended
 };
 
 // Serves until the controller says Bye or has gone silent after a fault; `listening` is called with

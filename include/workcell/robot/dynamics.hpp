@@ -14,9 +14,9 @@ struct Payload {
 };
 
 struct DynamicsOptions {
-  double gravity = 9.81;       // m/s^2
-  bool motor_inertia = true;   // add G^2 Jm to each joint
-  bool friction = true;        // viscous and Coulomb friction of the motors, referred through G
+  double gravity = 9.81;      // m/s^2
+  bool motor_inertia = true;  // add G^2 Jm to each joint
+  bool friction = true;       // viscous and Coulomb friction of the motors, referred through G
   // 0: Coulomb friction switches with the sign of the joint velocity (Corke's toolbox). > 0: it
   // grows as tanh(|qd| / smoothing), which an integrator with a fixed step can follow.
   double coulomb_smoothing = 0.0;  // rad/s
@@ -44,16 +44,16 @@ class Dynamics {
  private:
   struct Body {
     double mass = 0.0;
-    Vec3 com = Vec3::Zero();       // in its joint frame
-    Mat3 inertia = Mat3::Zero();   // about the centre of mass, joint-frame axes
+    Vec3 com = Vec3::Zero();      // in its joint frame
+    Mat3 inertia = Mat3::Zero();  // about the centre of mass, joint-frame axes
   };
   Joints rigid_body(const Joints& q, const Joints& qd, const Joints& qdd, double g) const;
 
   Chain chain_;
   DynamicsOptions options_;
   std::array<Body, kJoints> body_{};
-  Joints rotor_inertia_ = Joints::Zero();  // G^2 Jm
-  Joints viscous_ = Joints::Zero();        // G^2 B
+  Joints rotor_inertia_ = Joints::Zero();     // G^2 Jm
+  Joints viscous_ = Joints::Zero();           // G^2 B
   Joints coulomb_positive_ = Joints::Zero();  // |G| Tc+
   Joints coulomb_negative_ = Joints::Zero();  // |G| Tc-
 };

@@ -89,8 +89,7 @@ class Kinematics {
   IkSolutions inverse(const Pose& target, const SingularityThresholds& thresholds = {}) const;
   // The solution within the joint limits nearest to `current` (each angle moved by multiples of
   // 2 pi towards it), optionally restricted to some configurations; nullopt when there is none.
-  std::optional<IkSolution> nearest(const Pose& target, const Joints& current,
-                                    const ConfigurationFilter& filter = {},
+  std::optional<IkSolution> nearest(const Pose& target, const Joints& current, const ConfigurationFilter& filter = {},
                                     const SingularityThresholds& thresholds = {}) const;
 
  private:

@@ -17,9 +17,9 @@ enum class DhConvention { standard, modified };
 // theta = sign * q + offset, where q is the joint coordinate the rest of the code uses.
 struct JointSpec {
   std::string name;
-  double d = 0.0;      // m
-  double a = 0.0;      // m
-  double alpha = 0.0;  // rad
+  double d = 0.0;       // m
+  double a = 0.0;       // m
+  double alpha = 0.0;   // rad
   double offset = 0.0;  // rad
   int sign = 1;
   double lower = 0.0;  // rad, limits of q
@@ -47,8 +47,8 @@ enum class Channel { a, b };
 
 // One joint's encoder channel into the thesis's counter board (Table 2.2, Table B.1).
 struct Encoder {
-  double resolution = 0.0;     // rad per count
-  Channel lead = Channel::a;   // the channel that leads when the joint moves positively
+  double resolution = 0.0;    // rad per count
+  Channel lead = Channel::a;  // the channel that leads when the joint moves positively
 };
 
 // The wrist gear coupling of appendix H: the joint-5 and joint-6 encoders also turn when joints 4
@@ -102,6 +102,7 @@ RobotModel parse_robot(std::string_view toml_text, const std::string& source_nam
 // The robots/ folder of the data directory (config::data_directory()).
 std::filesystem::path robots_directory();
 // NAME is a path to a TOML file, or the name of a file in `directory` (without ".toml").
-std::filesystem::path resolve_robot(std::string_view name_or_path, const std::filesystem::path& directory = robots_directory());
+std::filesystem::path resolve_robot(std::string_view name_or_path,
+                                    const std::filesystem::path& directory = robots_directory());
 
 }  // namespace workcell::robot

@@ -69,8 +69,8 @@ class SimulatedEncoderBoard final : public plant::JointEncoderBoard {
 // The camera station's truth at each fine step, as the simulator sets it.
 struct CameraView {
   std::optional<plant::CameraPort::DetectorEvent> detection;  // this step's detector event
-  double belt_position = 0.0;                                  // true belt travel, m
-  double belt_speed = 0.0;                                     // true belt speed, m/s
+  double belt_position = 0.0;                                 // true belt travel, m
+  double belt_speed = 0.0;                                    // true belt speed, m/s
   std::int64_t belt_counts = 0;
   Vec3 part_target = Vec3::Zero();  // true target point of the part now
   double part_theta = 0.0;

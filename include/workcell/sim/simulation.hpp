@@ -5,8 +5,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <span>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,8 +40,8 @@ struct SyncErrorStats {
 
 // Joint torques computed the thesis's way (4.4.2) from the counter readings.
 struct TorqueSummary {
-  std::array<double, 6> peak{};          // max |τ| over the cycle, per joint, N·m
-  double joint1_transient = 0.0;         // max |τ1| around the interception (signed), N·m
+  std::array<double, 6> peak{};               // max |τ| over the cycle, per joint, N·m
+  double joint1_transient = 0.0;              // max |τ1| around the interception (signed), N·m
   double window_from = 0.0, window_to = 0.0;  // s: interception − 0.3 s to synchronisation start + 0.3 s
 };
 
@@ -52,19 +52,19 @@ struct Summary {
   std::vector<std::pair<std::string, double>> model_parameters;
   std::optional<double> detect_time, observation_time;
   std::optional<control::Observation> observation;  // what vision reported
-  Vec3 true_target_at_capture = Vec3::Zero();        // where the part really was then
-  std::optional<double> departure_time;  // s: the first interception increment (after any wait)
-  std::optional<double> interception_time;  // s: the effector reaches the last interception command
-  std::optional<Vec3> interception_point;   // true effector position then, m
-  std::optional<double> sync_start_time;    // s: the effector reaches the first synchronisation command
-  std::optional<double> sync_end_time;      // s: the effector leaves the part (return command + τd)
-  std::optional<double> productive_space;   // m, downstream limit − interception x (4.58)
-  std::optional<SyncErrorStats> sync_error; // x error from sync start + settling time
+  Vec3 true_target_at_capture = Vec3::Zero();       // where the part really was then
+  std::optional<double> departure_time;             // s: the first interception increment (after any wait)
+  std::optional<double> interception_time;          // s: the effector reaches the last interception command
+  std::optional<Vec3> interception_point;           // true effector position then, m
+  std::optional<double> sync_start_time;            // s: the effector reaches the first synchronisation command
+  std::optional<double> sync_end_time;              // s: the effector leaves the part (return command + τd)
+  std::optional<double> productive_space;           // m, downstream limit − interception x (4.58)
+  std::optional<SyncErrorStats> sync_error;         // x error from sync start + settling time
   double settling_time = 0.0;
   std::optional<double> cycle_time;  // s, detection to back home
   std::int64_t clipped_samples = 0;
   double fine_step = 0.0;
-  double frame_time_left = 0.0;  // t_if = l_f / v_c − t_it (2.1.1.2), s
+  double frame_time_left = 0.0;          // t_if = l_f / v_c − t_it (2.1.1.2), s
   std::optional<TorqueSummary> torques;  // PUMA arms with counters and inertial data
   int frames = 0;
 };

@@ -13,11 +13,11 @@ namespace workcell::tuning {
 
 // How the loop's measured error e_x behaves once it is closed, over the synchronisation.
 struct Response {
-  double growth = 0.0;        // RMS of the mean-free error in the second half over the first: ≥ 1 does not decay
-  double period = 0.0;        // s, of its oscillation (0 when none is seen)
-  double offset = 0.0;        // m, mean error over the second half (steady offset)
-  double ripple = 0.0;        // m, peak-to-peak over the second half
-  double settling_time = 0.0; // s after the loop closed until |e − offset| stays within 0.5 mm
+  double growth = 0.0;         // RMS of the mean-free error in the second half over the first: ≥ 1 does not decay
+  double period = 0.0;         // s, of its oscillation (0 when none is seen)
+  double offset = 0.0;         // m, mean error over the second half (steady offset)
+  double ripple = 0.0;         // m, peak-to-peak over the second half
+  double settling_time = 0.0;  // s after the loop closed until |e − offset| stays within 0.5 mm
 };
 Response response(const sim::RunResult& run);
 
@@ -31,8 +31,8 @@ struct Trial {
 };
 
 struct ContinuousCycle {
-  double ku = 0.0;  // ultimate gain
-  double pu = 0.0;  // s, ultimate period
+  double ku = 0.0;             // ultimate gain
+  double pu = 0.0;             // s, ultimate period
   feedback::PidGains pi, pid;  // (5.9) and (5.10)
   std::vector<Trial> trials;
 };

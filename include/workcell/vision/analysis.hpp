@@ -42,12 +42,12 @@ std::string_view to_string(RefusalReason reason);
 
 struct AnalysisConfig {
   Method method = Method::fit;
-  double lut_resolution_deg = 5.0;  // set-up phase step (1–10° in the thesis)
-  int lut_parameters = 4;           // P1 … Pn matched in the operational phase (1–6)
-  double min_blob_area_mm2 = 25.0;  // smaller blobs are specks of noise
-  double max_noise_fraction = 0.01; // share of background pixels in specks beyond which the image is refused
-  double area_tolerance = 0.12;     // relative area difference allowed between a silhouette and a part
-  double unknown_score = 3.0;       // fit score beyond which a silhouette is not that part
+  double lut_resolution_deg = 5.0;    // set-up phase step (1–10° in the thesis)
+  int lut_parameters = 4;             // P1 … Pn matched in the operational phase (1–6)
+  double min_blob_area_mm2 = 25.0;    // smaller blobs are specks of noise
+  double max_noise_fraction = 0.01;   // share of background pixels in specks beyond which the image is refused
+  double area_tolerance = 0.12;       // relative area difference allowed between a silhouette and a part
+  double unknown_score = 3.0;         // fit score beyond which a silhouette is not that part
   double min_inlier_fraction = 0.85;  // edge samples that must fit
   FitOptions fit;
   // Throws std::invalid_argument naming the first bad field.
@@ -72,20 +72,20 @@ struct Rectangle {
 };
 
 struct Sighting {
-  std::string identity;     // a library part's name, or "unknown"
-  int part_index = -1;      // into the library; −1 when unknown
-  double confidence = 0;    // 0 … 1
+  std::string identity;   // a library part's name, or "unknown"
+  int part_index = -1;    // into the library; −1 when unknown
+  double confidence = 0;  // 0 … 1
   Vec2 centroid_mm = Vec2::Zero();
-  double area_mm2 = 0;      // of the silhouette on the image plane
-  double theta_rad = 0;     // of the part's x axis, in [0, symmetry); principal axis when unknown
-  double symmetry_rad = 0;  // the period θ is reported modulo (π for an unknown shape)
+  double area_mm2 = 0;            // of the silhouette on the image plane
+  double theta_rad = 0;           // of the part's x axis, in [0, symmetry); principal axis when unknown
+  double symmetry_rad = 0;        // the period θ is reported modulo (π for an unknown shape)
   double principal_axis_rad = 0;  // of the second moments, in [0, π)
   SecondMoments moments;
-  Rectangle bounding;        // in the image axes
-  Rectangle circumscribing;  // of least area (of the pixel squares' hull)
-  RectangleParameters parameters{};  // P1 … P6 (orientation.hpp)
+  Rectangle bounding;                                          // in the image axes
+  Rectangle circumscribing;                                    // of least area (of the pixel squares' hull)
+  RectangleParameters parameters{};                            // P1 … P6 (orientation.hpp)
   double fit_score = std::numeric_limits<double>::infinity();  // of the named part (best candidate when unknown)
-  Blob blob;                 // raw sums, extremes and pixels per frame
+  Blob blob;                                                   // raw sums, extremes and pixels per frame
 };
 
 struct Refused {

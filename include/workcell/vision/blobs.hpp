@@ -23,20 +23,20 @@ struct PixelSums {
 
 // Pixels of a blob in one extreme row or column: count and sum of the other index.
 struct Touch {
-  int index = 0;             // the row (top/bottom) or column (left/right)
-  std::int64_t count = 0;    // pixels in it
-  std::int64_t sum = 0;      // sum of their column (rows) or row (columns) indices
+  int index = 0;           // the row (top/bottom) or column (left/right)
+  std::int64_t count = 0;  // pixels in it
+  std::int64_t sum = 0;    // sum of their column (rows) or row (columns) indices
   bool operator==(const Touch&) const = default;
 };
 
 struct Blob {
   PixelSums sums;
-  Touch top, bottom, left, right;  // top.index = first row, left.index = first column, …
+  Touch top, bottom, left, right;                       // top.index = first row, left.index = first column, …
   std::array<std::int32_t, kMaxFrames> frame_pixels{};  // pixels in each frame
-  bool touches_side = false;       // reaches the first or last column
-  bool touches_top = false;        // reaches the first row of the image
-  bool touches_bottom = false;     // reaches the last row fed so far
-  std::uint32_t edge_begin = 0, edge_end = 0;  // its edge samples in Components::edges
+  bool touches_side = false;                            // reaches the first or last column
+  bool touches_top = false;                             // reaches the first row of the image
+  bool touches_bottom = false;                          // reaches the last row fed so far
+  std::uint32_t edge_begin = 0, edge_end = 0;           // its edge samples in Components::edges
   bool operator==(const Blob&) const = default;
 };
 
@@ -50,13 +50,13 @@ struct EdgeSample {
 };
 
 struct Components {
-  std::vector<Blob> blobs;          // in order of first appearance (top to bottom)
-  std::vector<EdgeSample> edges;    // grouped by blob
+  std::vector<Blob> blobs;        // in order of first appearance (top to bottom)
+  std::vector<EdgeSample> edges;  // grouped by blob
 };
 
 struct LabellerOptions {
   int width = 128;
-  int frame_rows = 64;        // rows per frame, for Blob::frame_pixels
+  int frame_rows = 64;  // rows per frame, for Blob::frame_pixels
   bool eight_connected = true;
   bool collect_edges = true;  // edge samples for contour fitting (not needed for moments alone)
 };

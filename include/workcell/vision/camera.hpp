@@ -53,8 +53,8 @@ struct CameraConfig {
 // Thesis 2.1.1.2: t_it = exposure + transmission per frame; t_if = l_f / v_c − t_it is what is left
 // for processing each frame before the next one arrives.
 struct FrameTiming {
-  double acquisition_ms;         // t_it
-  double processing_window_ms;   // t_if (negative: frames arrive faster than they are acquired)
+  double acquisition_ms;        // t_it
+  double processing_window_ms;  // t_if (negative: frames arrive faster than they are acquired)
 };
 FrameTiming frame_timing(const CameraConfig& camera, double belt_speed_mm_s);
 

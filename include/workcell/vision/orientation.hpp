@@ -95,10 +95,10 @@ struct FitOptions {
 };
 
 struct PoseFit {
-  double theta_rad = 0;          // of the part's x axis, image angle (from +x toward +y), in [0, symmetry)
+  double theta_rad = 0;             // of the part's x axis, image angle (from +x toward +y), in [0, symmetry)
   Vec2 position_mm = Vec2::Zero();  // of the part's centroid in the image (mm)
-  double score = 0;              // mean truncated squared normalised residual (≈1 when right)
-  double inlier_fraction = 0;    // samples within the clip
+  double score = 0;                 // mean truncated squared normalised residual (≈1 when right)
+  double inlier_fraction = 0;       // samples within the clip
 };
 
 // Fits the model to the samples; the part's top face is magnified by `magnification` in the image.

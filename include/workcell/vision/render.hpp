@@ -36,8 +36,7 @@ struct Placement {
 // at position_mm and its x axis at theta from +x toward +y, the image being a top view: the part's
 // y axis (90° counter-clockwise from x seen from above) points to image angle theta − 90°.
 // `magnification` scales the part about its centroid (parallax of its top face).
-Placement image_placement(const Vec2& position_mm, double theta_rad, const Vec2& mm_per_px,
-                          double magnification = 1.0);
+Placement image_placement(const Vec2& position_mm, double theta_rad, const Vec2& mm_per_px, double magnification = 1.0);
 
 class Renderer {
  public:

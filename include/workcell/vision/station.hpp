@@ -34,7 +34,9 @@ struct TimingModel {
   double match_entry_ms = 0.0282;
   double match_parameter_ms = 0.0837;
   // Matching time for a table of `entries` entries on `parameters` parameters.
-  double match_ms(int entries, int parameters) const { return entries * (match_entry_ms + parameters * match_parameter_ms); }
+  double match_ms(int entries, int parameters) const {
+    return entries * (match_entry_ms + parameters * match_parameter_ms);
+  }
 };
 
 struct StationConfig {
@@ -84,8 +86,8 @@ struct StationResult {
   // From the first trigger until the result is ready: frame k arrives at k·l_f/v_c + t_it, is
   // processed when the previous one is done, and matching follows the last.
   double modelled_ready_ms = 0;
-  double measured_analysis_ms = 0;    // wall clock here; not deterministic, for benchmarks only
-  BinaryImage image;                  // the concatenated frames, when asked for
+  double measured_analysis_ms = 0;  // wall clock here; not deterministic, for benchmarks only
+  BinaryImage image;                // the concatenated frames, when asked for
 
   // The accepted part with the highest confidence, or nullptr when every blob was refused.
   const StationSighting* best() const;
@@ -102,10 +104,10 @@ class CameraStation {
   // Renders and analyses the frames of one part passing the camera at belt_speed_mm_s (> 0); `seed`
   // drives the noise. Throws std::invalid_argument for an unknown part, a non-positive speed or a
   // non-finite pose.
-  StationResult observe(std::string_view part, const BeltPose& at_trigger, double belt_speed_mm_s,
-                        std::uint64_t seed, bool keep_image = false);
-  StationResult observe(std::size_t part_index, const BeltPose& at_trigger, double belt_speed_mm_s,
-                        std::uint64_t seed, bool keep_image = false);
+  StationResult observe(std::string_view part, const BeltPose& at_trigger, double belt_speed_mm_s, std::uint64_t seed,
+                        bool keep_image = false);
+  StationResult observe(std::size_t part_index, const BeltPose& at_trigger, double belt_speed_mm_s, std::uint64_t seed,
+                        bool keep_image = false);
   // The same for any part, in the library or not (a stranger on the belt).
   StationResult observe(const Part& part, const BeltPose& at_trigger, double belt_speed_mm_s, std::uint64_t seed,
                         bool keep_image = false);
