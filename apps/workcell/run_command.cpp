@@ -70,6 +70,7 @@ void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const 
   j["robot_states"] = result.states;
   j["commands"] = result.commands;
   j["chaos_packets"] = result.chaos_packets;
+  j["resent_commands"] = result.resent_commands;
   j["state_to_command"] = percentiles(result.state_to_command_us);
   j["link"] = {{"received", c.received},
                {"accepted", c.accepted},

@@ -30,9 +30,30 @@ plant::AlterReply CellLink::alter(const plant::AlterCounts& counts) {
   return {};
 }
 
+void CellLink::update(const link::RobotState& state) {
+  using link::CommandResult;
+  if (robot_ &&
+      (state.command_result == CommandResult::missed || state.command_result == CommandResult::over_speed_limit)) {
+    for (std::size_t i = 0; i < 3; ++i) carry_[i] += last_sent_[i];
+    if (last_sent_ != plant::AlterCounts{0, 0, 0}) ++resent_;
+  }
+  robot_ = state;
+}
+
 plant::AlterCounts CellLink::take_command() {
-  const auto out = pending_;
+  std::array<double, 3> total{};
+  for (std::size_t i = 0; i < 3; ++i) total[i] = static_cast<double>(carry_[i] + pending_[i]);
+  const double norm = std::sqrt(total[0] * total[0] + total[1] * total[1] + total[2] * total[2]);
+  const double limit = std::floor(config_.max_increment / config_.quantum);
+  // Keep the direction; truncate toward zero so the command stays within the robot's limit.
+  const double scale = norm > limit ? limit / norm : 1.0;
+  plant::AlterCounts out{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    out[i] = static_cast<std::int32_t>(std::trunc(total[i] * scale));
+    carry_[i] = static_cast<std::int64_t>(total[i]) - out[i];
+  }
   pending_ = {0, 0, 0};
+  last_sent_ = out;
   return out;
 }
 

@@ -47,7 +47,11 @@ class EmulatedCell final : public control::Task {
 
   void step(const control::Release& release) override {
     receive();
-    while (tick_ <= release.index && !over_.load(std::memory_order_relaxed)) advance_one();
+    // Catching up after a late release, take what came between the steps too.
+    while (tick_ <= release.index && !over_.load(std::memory_order_relaxed)) {
+      advance_one();
+      receive();
+    }
     if (ended_at_ && release.actual - *ended_at_ >= std::chrono::duration<double>(options_.linger).count())
       finish("the controller went silent after the robot stopped");
   }

@@ -187,6 +187,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   session.send(link::Bye{link::Bye::Reason::shutdown});
   out.counters = session.counters();
   out.chaos_packets = chaos.sent();
+  out.resent_commands = cell.resent_commands();
   const auto preset = cell.preset_angles();
   const bool counters = s.plant.arm.has_joints() && s.controller.counter_model && s.controller.counter_model->encoders;
   sim::PlantDetails details{cell.refusal_detail(), cell.faulted() ? "the robot reported a fault" : ""};

@@ -6,3 +6,4 @@ target_compile_definitions(remote_tests PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_S
   WORKCELL_CLI="$<TARGET_FILE:workcell>")
 add_dependencies(remote_tests workcell)
 gtest_discover_tests(remote_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+workcell_test(remote_port_tests SOURCES cell_link_ports_test.cpp DEPENDS workcell_remote)

@@ -22,12 +22,15 @@ class CellLink final : public plant::RobotPort,
   explicit CellLink(const link::RobotConfig& config) : config_(config) {}
 
   // What arrived; the part's analysis is kept for take_first_frame().
-  void update(const link::RobotState& state) { robot_ = state; }
+  // A state saying the last command was missed or refused: its counts go again with the next.
+  void update(const link::RobotState& state);
   void update(const link::SensorState& state);
   void update(const link::PartAnalysis& analysis) { analysis_ = analysis; }
   void update(const link::CellTruth& truth) { truth_ = truth; }
-  // The counts alter() set since the last call, and clears them (a period without alter holds).
+  // The counts for the command now: what alter() set since the last call (none: hold) and what the
+  // robot missed, within its limit per period (the rest goes with the next commands).
   plant::AlterCounts take_command();
+  std::uint64_t resent_commands() const { return resent_; }
 
   control::ControllerPorts ports() { return {*this, *this, *this, this}; }
   const std::optional<link::RobotState>& robot_state() const { return robot_; }
@@ -65,6 +68,9 @@ class CellLink final : public plant::RobotPort,
   std::uint32_t detections_seen_ = 0;
   std::optional<DetectorEvent> detection_;  // on the step of a new detector event
   plant::AlterCounts pending_{0, 0, 0};
+  std::array<std::int64_t, 3> carry_{0, 0, 0};  // counts the robot has not applied yet
+  plant::AlterCounts last_sent_{0, 0, 0};
+  std::uint64_t resent_ = 0;
   std::string refusal_detail_;
   std::uint64_t epoch_ns_ = 0;
 };

@@ -30,6 +30,7 @@ struct RemoteRun {
   link::LinkCounters counters;  // of every datagram from the cell
   std::uint64_t states = 0, commands = 0;
   std::uint32_t chaos_packets = 0;          // bad packets sent to test the cell
+  std::uint64_t resent_commands = 0;        // commands the robot missed, their counts sent again
   std::vector<double> state_to_command_us;  // per robot state: its arrival to the command on the wire
   std::optional<std::string> link_lost;     // why the run ended early
 };
