@@ -43,6 +43,24 @@ void follow_line(Arm& arm, Check check) {
   }
 }
 
+// Corke's PUMA with the waist limited to ±20°.
+RobotModel waist_limited() {
+  RobotModel model = support::puma560();
+  model.joints[0].lower = -20 * M_PI / 180;
+  model.joints[0].upper = 20 * M_PI / 180;
+  return model;
+}
+
+// Moves the arm sideways at 200 mm/s from kStart until it faults (10 s at most); the last setpoint.
+Vec3 drive_sideways_until_fault(Arm& arm) {
+  Vec3 sp = kStart;
+  for (int steps = 0; !arm.fault() && steps < 10000; ++steps) {
+    sp.y() += 0.2 * 1e-3;
+    arm.step(sp, 1e-3);
+  }
+  return sp;
+}
+
 bool points_down(const PumaArm& arm) {
   const Mat3 r = arm.arm_kinematics().forward(arm.joints()).rotation;
   return (r.col(2) - Vec3(0, 0, -1)).norm() < 1e-9;
@@ -69,18 +87,10 @@ TEST(KinematicArm, FollowsEverySetpointExactlyWithTheToolPointingDown) {
 }
 
 TEST(KinematicArm, StopsWithAReasonAtAJointLimitAndHolds) {
-  RobotModel model = support::puma560();
-  model.joints[0].lower = -20 * M_PI / 180;  // waist limited to +-20 degrees
-  model.joints[0].upper = 20 * M_PI / 180;
+  const RobotModel model = waist_limited();
   KinematicArm arm(model, model);
   ASSERT_FALSE(arm.reset(kStart));
-  Vec3 sp = kStart;
-  int steps = 0;
-  while (!arm.fault() && steps < 10000) {
-    sp.y() += 0.2 * 1e-3;  // sideways at 200 mm/s
-    arm.step(sp, 1e-3);
-    ++steps;
-  }
+  drive_sideways_until_fault(arm);
   ASSERT_TRUE(arm.fault());
   EXPECT_NE(arm.fault()->find("joint 1 (waist) would leave its limits [-20, 20] deg"), std::string::npos)
       << *arm.fault();
@@ -235,18 +245,10 @@ TEST(DynamicArm, ReportsSaturationAndStopsWhenItLasts) {
 }
 
 TEST(DynamicArm, StopsAtAJointLimitAndComesToRest) {
-  RobotModel model = support::puma560();
-  model.joints[0].lower = -20 * M_PI / 180;
-  model.joints[0].upper = 20 * M_PI / 180;
+  const RobotModel model = waist_limited();
   DynamicArm arm(model, model);
   ASSERT_FALSE(arm.reset(kStart));
-  Vec3 sp = kStart;
-  int steps = 0;
-  while (!arm.fault() && steps < 10000) {
-    sp.y() += 0.2 * 1e-3;
-    arm.step(sp, 1e-3);
-    ++steps;
-  }
+  const Vec3 sp = drive_sideways_until_fault(arm);
   ASSERT_TRUE(arm.fault());
   EXPECT_NE(arm.fault()->find("joint 1 (waist) would leave its limits"), std::string::npos) << *arm.fault();
   // It comes to rest (Coulomb friction makes the last of it a slow creep): within a second its

@@ -8,9 +8,7 @@
 using namespace workcell;
 using namespace workcell::runtime;
 using namespace std::chrono_literals;
-using runtime::testing::eventually;
-using runtime::testing::RecordingTask;
-using runtime::testing::StallingTask;
+using namespace runtime::testing;  // eventually, RecordingTask, StallingTask
 
 namespace {
 
