@@ -6,6 +6,10 @@ target_include_directories(workcell_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(workcell_test_support PUBLIC workcell_options GTest::gtest)
 target_compile_definitions(workcell_test_support PRIVATE WORKCELL_CLI="$<TARGET_FILE:workcell>")
 add_dependencies(workcell_test_support workcell)
+# Replaces operator new and delete: an object library, so its definitions always link.
+add_library(workcell_allocation_counter OBJECT support/allocation_counter.cpp)
+target_include_directories(workcell_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(workcell_allocation_counter PUBLIC workcell_options)
 
 add_subdirectory(config)
 add_subdirectory(robot)

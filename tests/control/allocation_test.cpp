@@ -11,98 +11,23 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fake_ports.hpp"
+#include "support/allocation_counter.hpp"
 #include "workcell/control/controller.hpp"
 #include "workcell/robot/model.hpp"
 #include "workcell/sim/executive.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 
-namespace {
-
-constinit thread_local bool t_counting = false;
-constinit thread_local std::int64_t t_allocations = 0;
-
-void* allocate(std::size_t size) {
-  if (t_counting) ++t_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* allocate(std::size_t size, std::align_val_t alignment) {
-  if (t_counting) ++t_allocations;
-  void* p = nullptr;
-  const auto a = std::max(static_cast<std::size_t>(alignment), sizeof(void*));
-  if (posix_memalign(&p, a, size == 0 ? 1 : size) == 0) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return allocate(size); }
-void* operator new[](std::size_t size) { return allocate(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return allocate(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return allocate(size, a); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return allocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return allocate(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try {
-    return allocate(size, a);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try {
-    return allocate(size, a);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-
 using namespace workcell;
 
 namespace {
 
-// Counts the allocations of this thread while it lives.
-class Counting {
- public:
-  Counting() : start_(t_allocations) { t_counting = true; }
-  ~Counting() { t_counting = false; }
-  Counting(const Counting&) = delete;
-  Counting& operator=(const Counting&) = delete;
-  std::int64_t count() const { return t_allocations - start_; }
-
- private:
-  std::int64_t start_;
-};
+using test::Counting;
 
 void* volatile g_sink = nullptr;  // keeps the probe's allocation from being optimised away
 
@@ -260,12 +185,11 @@ class AllocationObserver final : public sim::ExecutiveObserver {
   explicit AllocationObserver(const control::Controller& c) : controller_(c) {}
   void before(const control::Task&, const control::Release&) override {
     frames_before_ = controller_.vision().frames();
-    start_ = t_allocations;
-    t_counting = true;
+    counting_.emplace();
   }
   void after(const control::Task& task, const control::Release& release) override {
-    t_counting = false;
-    const std::int64_t n = t_allocations - start_;
+    const std::int64_t n = counting_->count();
+    counting_.reset();
     if (&task == &controller_.vision()) {
       // The first frame's release: the part's analysis, once per part (excepted).
       vision.record(release.index, n, frames_before_ == 0 && controller_.vision().frames() > 0);
@@ -282,7 +206,7 @@ class AllocationObserver final : public sim::ExecutiveObserver {
  private:
   const control::Controller& controller_;
   int frames_before_ = 0;
-  std::int64_t start_ = 0;
+  std::optional<Counting> counting_;
 };
 
 // (b) The shipped feedback scenario on the simulated plant: the run is the simulator's own

@@ -7,3 +7,6 @@ target_compile_definitions(remote_tests PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_S
 add_dependencies(remote_tests workcell)
 gtest_discover_tests(remote_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 workcell_test(remote_port_tests SOURCES cell_link_ports_test.cpp DEPENDS workcell_remote)
+# Its own binary: it replaces operator new and delete to count allocations.
+workcell_test(realtime_allocation_tests SOURCES realtime_allocation_test.cpp
+  DEPENDS workcell_remote workcell_runtime workcell_link workcell_allocation_counter)
