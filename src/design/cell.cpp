@@ -63,21 +63,6 @@ int frames_over(double length, double frame_length) {
   return std::max(1, static_cast<int>(std::ceil(length / frame_length - 1e-9)));
 }
 
-// A part's extent along the belt at orientation θ, and how much of it lies ahead of the centroid, m.
-struct BeltExtent {
-  double length, leading;
-};
-
-BeltExtent extent_along_belt(const vision::Part& part, double theta) {
-  double lo = 0, hi = 0;
-  for (const auto& seg : part.boundary()) {
-    const double x = std::cos(theta) * seg.a.x() - std::sin(theta) * seg.a.y();
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
-  return {(hi - lo) * mm, hi * mm};
-}
-
 // What the camera station tells about the part: where the detector is, and the parts library
 // when the camera locates the part (its outline then sets the frames).
 struct Station {
@@ -138,9 +123,9 @@ void read_workpiece(config::Table w, Cell& c, const Station& station, double cen
       return;
     }
     try {
-      const auto extent = extent_along_belt(station.parts->get(part), theta);
-      c.vision.frames = frames_over(extent.length, c.vision.frame_length);
-      c.part_offset = station.detector_offset - extent.leading;
+      const auto extent = station.parts->get(part).extent_along(theta);
+      c.vision.frames = frames_over(extent.length_mm * mm, c.vision.frame_length);
+      c.part_offset = station.detector_offset - extent.leading_mm * mm;
     } catch (const std::invalid_argument& e) {
       w.fail("part", e.what());
     }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 #include "workcell/config/reader.hpp"
 #include "workcell/geometry/units.hpp"
@@ -84,17 +83,6 @@ void read_camera(config::Table& root, Scenario& s) {
   }
 }
 
-// The extent of a library part along the belt at orientation θ: total, and ahead of the centroid.
-std::pair<double, double> part_extent_along(const vision::Part& part, double theta) {
-  double lo = 0, hi = 0;
-  for (const auto& seg : part.boundary()) {
-    const double x = std::cos(theta) * seg.a.x() - std::sin(theta) * seg.a.y();
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
-  return {(hi - lo) * mm, hi * mm};
-}
-
 void read_workpiece(config::Table w, Scenario& s) {
   auto& p = s.plant.workpiece;
   p.part = w.string_or("part", "");
@@ -111,7 +99,9 @@ void read_workpiece(config::Table w, Scenario& s) {
       w.fail(w.has("length_mm") ? "length_mm" : "width_mm", "the library part's outline sets its size with the camera");
     if (s.plant.parts && !p.part.empty()) {
       try {
-        std::tie(p.length, p.leading_extent) = part_extent_along(s.plant.parts->get(p.part), p.theta);
+        const auto extent = s.plant.parts->get(p.part).extent_along(p.theta);
+        p.length = extent.length_mm * mm;
+        p.leading_extent = extent.leading_mm * mm;
       } catch (const std::invalid_argument& e) {
         w.fail("part", e.what());
       }

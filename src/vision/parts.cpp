@@ -167,6 +167,16 @@ Part::Part(std::string name, double symmetry_deg, double thickness_mm, const std
 
 bool Part::contains(const Vec2& p) const { return regions_contain(regions_, p); }
 
+Part::Extent Part::extent_along(double theta) const {
+  double lo = 0, hi = 0;
+  for (const auto& seg : boundary_) {
+    const double x = std::cos(theta) * seg.a.x() - std::sin(theta) * seg.a.y();
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  return {hi - lo, hi};
+}
+
 PartsLibrary::PartsLibrary(std::vector<Part> parts) : parts_(std::move(parts)) {
   if (parts_.empty()) throw std::invalid_argument("a parts library needs at least one part");
 }

@@ -61,6 +61,13 @@ class Part {
   double radius_mm() const { return radius_mm_; }
   // Whether p (part frame, mm) lies in the material.
   bool contains(const Vec2& p) const;
+  // The part's extent along the belt when it lies at orientation θ (rad): its whole length, and
+  // how much of it lies ahead (downstream) of the centroid, mm.
+  struct Extent {
+    double length_mm = 0.0;
+    double leading_mm = 0.0;
+  };
+  Extent extent_along(double theta) const;
 
  private:
   std::string name_;
