@@ -1,7 +1,6 @@
 // workcell run SCENARIO [--set key=value]... [--out DIR] [--fifo-priority N] [--cpu N]... [--lock-memory] [--stats]
 #include <fmt/core.h>
 
-#include <algorithm>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -46,16 +45,6 @@ void print_stats(const runtime::RunSnapshot& rt) {
   }
 }
 
-// p50, p99 and max of a sample, µs.
-nlohmann::ordered_json percentiles(std::vector<double> us) {
-  if (us.empty()) return nullptr;
-  std::sort(us.begin(), us.end());
-  const auto at = [&](double q) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))];
-  };
-  return {{"count", us.size()}, {"p50_us", at(0.5)}, {"p99_us", at(0.99)}, {"max_us", us.back()}};
-}
-
 void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir) {
   remote::RemoteOptions options;
   options.cell = link::LoopbackAddress::parse(o.cell);
@@ -71,7 +60,7 @@ void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const 
   j["commands"] = result.commands;
   j["chaos_packets"] = result.chaos_packets;
   j["resent_commands"] = result.resent_commands;
-  j["state_to_command"] = percentiles(result.state_to_command_us);
+  j["state_to_command"] = runtime::to_json(result.state_to_command);
   j["link"] = {{"received", c.received},
                {"accepted", c.accepted},
                {"malformed", c.malformed},

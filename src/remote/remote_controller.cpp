@@ -8,6 +8,7 @@
 #include "workcell/control/controller.hpp"
 #include "workcell/link/session.hpp"
 #include "workcell/remote/cell_link.hpp"
+#include "workcell/runtime/statistics.hpp"
 #include "workcell/sim/recorder.hpp"
 
 namespace workcell::remote {
@@ -125,8 +126,10 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   Chaos chaos(endpoint, options.cell, options.chaos_packets);
 
   RemoteRun out;
-  out.state_to_command_us.reserve(static_cast<std::size_t>(s.simulation.max_time / tau_s) + 16);
-  std::optional<double> pending_fine_step;  // the last sensor state's time, not yet recorded
+  runtime::Series state_to_command(runtime::HistogramLayout{});  // recorded and read on this thread
+  // The last sensor state's time, not yet recorded (a plain pair: GCC misreads an optional here).
+  bool has_pending_step = false;
+  double pending_step_time = 0.0;
   std::optional<sim::PlantTruth> pending_truth;
   bool started = false, running = true;
   auto last_state = Clock::now();
@@ -149,11 +152,12 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             cell.update(m);
           } else if constexpr (std::is_same_v<M, link::SensorState>) {
             if (!started) return;
-            if (pending_fine_step && pending_truth) recorder.fine_step(*pending_fine_step, *pending_truth);
+            if (has_pending_step && pending_truth) recorder.fine_step(pending_step_time, *pending_truth);
             cell.update(m);
             const double t = cell.seconds(m.sample_time_ns);
             releases.sensor(t);
-            pending_fine_step = t;
+            has_pending_step = true;
+            pending_step_time = t;
             pending_truth = cell.truth();
           } else if constexpr (std::is_same_v<M, link::RobotState>) {
             if (!started) {
@@ -169,12 +173,11 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             command.state_sequence = packet.header.stamp.sequence;
             command.counts = cell.take_command();
             session.send(command);
+            state_to_command.add(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - arrived).count());
             chaos.after(command, session.last_sent(), packet.header.stamp.sequence);
             ++out.commands;
-            out.state_to_command_us.push_back(
-                std::chrono::duration<double, std::micro>(Clock::now() - arrived).count());
-            if (pending_fine_step && pending_truth) recorder.fine_step(*pending_fine_step, *pending_truth);
-            pending_fine_step.reset();
+            if (has_pending_step && pending_truth) recorder.fine_step(pending_step_time, *pending_truth);
+            has_pending_step = false;
             const auto registers = cell.registers();
             if (pending_truth && !recorder.sample(t, *pending_truth, {}, &registers)) running = false;
           } else if constexpr (std::is_same_v<M, link::Bye>) {
@@ -185,6 +188,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
         packet.message);
   }
   session.send(link::Bye{link::Bye::Reason::shutdown});
+  state_to_command.copy_to(out.state_to_command);
   out.counters = session.counters();
   out.chaos_packets = chaos.sent();
   out.resent_commands = cell.resent_commands();

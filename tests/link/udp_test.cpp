@@ -35,6 +35,7 @@ TEST(LoopbackAddress, ParsesOnly127001) {
   EXPECT_EQ(LoopbackAddress::parse("127.0.0.1:30001").port, 30001);
   EXPECT_EQ(LoopbackAddress::parse("127.0.0.1:0").port, 0);
   EXPECT_EQ(to_string(LoopbackAddress{6510}), "127.0.0.1:6510");
+  // Parsing only: these addresses are refused before any socket exists, nothing is sent to them.
   for (const char* other : {"10.0.0.2:30001", "192.168.1.20:6510", "0.0.0.0:30001", "127.0.0.2:30001",
                             "localhost:30001", "[::1]:30001", "::1:30001", " 127.0.0.1:30001"}) {
     try {

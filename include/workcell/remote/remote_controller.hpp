@@ -12,6 +12,7 @@
 
 #include "workcell/link/sequence.hpp"
 #include "workcell/link/udp.hpp"
+#include "workcell/runtime/statistics.hpp"
 #include "workcell/sim/simulation.hpp"
 
 namespace workcell::remote {
@@ -29,10 +30,10 @@ struct RemoteRun {
   sim::RunResult run;
   link::LinkCounters counters;  // of every datagram from the cell
   std::uint64_t states = 0, commands = 0;
-  std::uint32_t chaos_packets = 0;          // bad packets sent to test the cell
-  std::uint64_t resent_commands = 0;        // commands the robot missed, their counts sent again
-  std::vector<double> state_to_command_us;  // per robot state: its arrival to the command on the wire
-  std::optional<std::string> link_lost;     // why the run ended early
+  std::uint32_t chaos_packets = 0;           // bad packets sent to test the cell
+  std::uint64_t resent_commands = 0;         // commands the robot missed, their counts sent again
+  runtime::SeriesSnapshot state_to_command;  // per robot state: its arrival to the command on the wire
+  std::optional<std::string> link_lost;      // why the run ended early
 };
 
 // Throws std::runtime_error when the cell does not answer within connect_timeout.
