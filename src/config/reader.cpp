@@ -384,6 +384,27 @@ std::vector<double> Table::numbers(std::string_view key, std::size_t count, Rang
       .value_or(std::vector<double>(count, std::numeric_limits<double>::quiet_NaN()));
 }
 
+std::vector<std::string> Table::strings(std::string_view key) {
+  const toml::node* n = get(key, "an array of one or more strings");
+  if (n == nullptr) return {};
+  const toml::array* arr = n->as_array();
+  if (arr == nullptr || arr->empty()) {
+    fail(key, fmt::format("expected an array of one or more strings, got {}",
+                          arr ? std::string("an empty array") : type_name(*n)));
+    return {};
+  }
+  std::vector<std::string> out;
+  for (const auto& el : *arr) {
+    const auto v = el.value_exact<std::string>();
+    if (!v) {
+      fail(key, fmt::format("expected an array of strings, element {} is {}", out.size(), type_name(el)));
+      return {};
+    }
+    out.push_back(*v);
+  }
+  return out;
+}
+
 std::optional<Table> Table::optional_table(std::string_view key) {
   const toml::node* n = get(key, "");
   if (n == nullptr) return std::nullopt;

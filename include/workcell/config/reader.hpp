@@ -86,6 +86,8 @@ class Table {
   std::vector<double> numbers(std::string_view key, std::size_t count, Range range, std::string_view unit = {});
   std::optional<std::vector<double>> optional_numbers(std::string_view key, std::size_t count, Range range,
                                                       std::string_view unit = {});
+  // A required array of one or more strings.
+  std::vector<std::string> strings(std::string_view key);
 
   Table table(std::string_view key);                          // required sub-table
   std::optional<Table> optional_table(std::string_view key);  // absent: nullopt

@@ -1,0 +1,1 @@
+workcell_test(placement_tests SOURCES placement_test.cpp DEPENDS workcell_placement workcell_sim)
