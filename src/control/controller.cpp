@@ -87,20 +87,34 @@ const ControllerConfig& checked(const ControllerConfig& config) {
 
 }  // namespace
 
-Controller::Controller(const ControllerConfig& config, ControllerPorts ports)
+FeedbackTask make_feedback_task(const ControllerConfig& config, const plant::JointEncoderBoard& board,
+                                const Channel<CycleStatus>& cycle) {
+  if (!config.feedback || !config.counter_model || !config.feedback_model)
+    throw std::invalid_argument("the configuration has no feedback loop");
+  return FeedbackTask(*config.feedback, *config.counter_model, *config.feedback_model, board, cycle);
+}
+
+Controller::Controller(const ControllerConfig& config, ControllerPorts ports, FeedbackSite feedback)
     : config_(checked(config)),
       vision_(config_.vision, ports.camera),
       cycle_(config_.cycle, config_.path.model->make(config_.path.settings, config_.model_timing()),
              config_.model_timing(), ports.robot, ports.belt, vision_.reports()) {
   slots_.push_back({&vision_, 0.0});
   slots_.push_back({&cycle_, config_.timing.sample_period});
-  if (config_.feedback) {
-    if (!ports.encoders) throw std::invalid_argument("the feedback loop needs the joint encoder board");
-    feedback_.emplace(*config_.feedback, *config_.counter_model, *config_.feedback_model, *ports.encoders,
-                      cycle_.status());
-    cycle_.attach_feedback(feedback_->output());
-    slots_.push_back({&*feedback_, config_.feedback->sample_period});
+  if (!config_.feedback) return;
+  if (feedback == FeedbackSite::elsewhere) {
+    cycle_.attach_feedback(feedback_site_.emplace());
+    return;
   }
+  if (!ports.encoders) throw std::invalid_argument("the feedback loop needs the joint encoder board");
+  feedback_.emplace(make_feedback_task(config_, *ports.encoders, cycle_.status()));
+  cycle_.attach_feedback(feedback_->output());
+  slots_.push_back({&*feedback_, config_.feedback->sample_period});
+}
+
+const Channel<FeedbackSample>* Controller::feedback_results() const {
+  if (feedback_) return &feedback_->output();
+  return feedback_site_ ? &*feedback_site_ : nullptr;
 }
 
 }  // namespace workcell::control

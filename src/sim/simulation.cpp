@@ -95,7 +95,7 @@ Recorder::Recorder(const Scenario& s, const control::Controller& controller, std
   trace.columns = {"belt_position_mm", "conveyor_speed_mm_s", "measured_speed_mm_s", "workpiece_x_mm", "workpiece_y_mm",
                    "workpiece_z_mm",   "command_x_mm",        "command_y_mm",        "command_z_mm",   "effector_x_mm",
                    "effector_y_mm",    "effector_z_mm",       "sync_error_x_mm"};
-  if (controller.feedback())
+  if (controller.feedback_results())
     trace.columns.insert(trace.columns.end(), {"measured_x_mm", "feedback_error_mm", "feedback_output_mm"});
   for (auto& c : arm_columns) trace.columns.push_back(std::move(c));
   result_.scenario = s;
@@ -139,8 +139,8 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
                 effector.y() * 1e3,
                 effector.z() * 1e3,
                 (effector.x() - target.x()) * 1e3};
-  if (const auto* feedback = controller_.feedback()) {
-    const auto f = feedback->output().latest();
+  if (const auto* feedback = controller_.feedback_results()) {
+    const auto f = feedback->latest();
     row.values.push_back(f ? f->value.actual.x() * 1e3 : 0.0);
     row.values.push_back(f && f->value.active ? f->value.error * 1e3 : 0.0);
     row.values.push_back(f && f->value.active ? f->value.output * 1e3 : 0.0);

@@ -209,4 +209,30 @@ TEST(Controller, TasksTalkToTheGivenPorts) {
   EXPECT_LT((f->value.actual - expected).norm(), 1.5e-3);
 }
 
+TEST(Controller, AFeedbackTaskElsewhereIsNotBuiltAndItsResultsComeThroughTheInput) {
+  Ports ports;
+  control::Controller c(with_feedback(), ports.get(false), control::FeedbackSite::elsewhere);  // no board here
+  EXPECT_EQ(c.tasks().size(), 2u);
+  EXPECT_EQ(c.feedback(), nullptr);
+  ASSERT_NE(c.feedback_input(), nullptr);
+  EXPECT_EQ(c.feedback_results(), c.feedback_input());
+  // What the task elsewhere publishes is what the record and the path task read.
+  control::FeedbackSample s;
+  s.active = true;
+  s.output = 2e-4;
+  c.feedback_input()->publish(s, 0.1);
+  ASSERT_TRUE(c.feedback_results()->latest());
+  EXPECT_EQ(c.feedback_results()->latest()->value.output, 2e-4);
+
+  // The same task, built on its own, reads a board and the cycle's status like the controller's.
+  const auto task = control::make_feedback_task(with_feedback(), ports.board, c.cycle().status());
+  EXPECT_EQ(task.name(), "feedback");
+  EXPECT_THROW(control::make_feedback_task(control::ControllerConfig{}, ports.board, c.cycle().status()),
+               std::invalid_argument);
+  // Here, without the loop, there is no input to wire.
+  control::Controller plain(control::ControllerConfig{}, ports.get(false), control::FeedbackSite::elsewhere);
+  EXPECT_EQ(plain.feedback_input(), nullptr);
+  EXPECT_EQ(plain.feedback_results(), nullptr);
+}
+
 }  // namespace

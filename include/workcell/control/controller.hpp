@@ -49,11 +49,21 @@ struct ControllerPorts {
   const plant::JointEncoderBoard* encoders = nullptr;  // needed by the feedback loop
 };
 
+// Where the feedback task runs. Elsewhere (another thread or process, placement/): this controller
+// does not build it; the path task reads its results from feedback_input(), whose transport the
+// caller wires (dds/), and the caller publishes the cycle's status and the counters to it.
+enum class FeedbackSite { here, elsewhere };
+
+// The feedback task of a controller configuration, for whatever runs it: the Controller, or a
+// process of its own (remote/feedback_host). Throws std::invalid_argument without the loop.
+FeedbackTask make_feedback_task(const ControllerConfig& config, const plant::JointEncoderBoard& board,
+                                const Channel<CycleStatus>& cycle);
+
 class Controller {
  public:
   // Throws config::Error with validate()'s issues, and std::invalid_argument when the feedback
-  // loop has no encoder board.
-  Controller(const ControllerConfig& config, ControllerPorts ports);
+  // loop runs here and has no encoder board.
+  Controller(const ControllerConfig& config, ControllerPorts ports, FeedbackSite feedback = FeedbackSite::here);
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
 
@@ -63,12 +73,21 @@ class Controller {
   const VisionTask& vision() const { return vision_; }
   const CycleTask& cycle() const { return cycle_; }
   const FeedbackTask* feedback() const { return feedback_ ? &*feedback_ : nullptr; }
+  // The feedback results the path task uses: the task's output here, feedback_input() elsewhere;
+  // null without the loop.
+  const Channel<FeedbackSample>* feedback_results() const;
+  // The channel the path task reads the results of a feedback task elsewhere from; null unless
+  // the feedback site is elsewhere.
+  Channel<FeedbackSample>* feedback_input() { return feedback_site_ ? &*feedback_site_ : nullptr; }
+  // The cycle's status, for a transport that also publishes it (before the first release).
+  Channel<CycleStatus>& status_channel() { return cycle_.status(); }
 
  private:
   ControllerConfig config_;
   VisionTask vision_;
   CycleTask cycle_;
   std::optional<FeedbackTask> feedback_;
+  std::optional<Channel<FeedbackSample>> feedback_site_;  // FeedbackSite::elsewhere
   std::vector<TaskSlot> slots_;
 };
 

@@ -76,6 +76,7 @@ class CycleTask final : public Task {
   void step(const Release& release) override;
 
   const Channel<CycleStatus>& status() const { return status_; }
+  Channel<CycleStatus>& status() { return status_; }
   const CycleEvents& events() const { return events_; }
   CyclePhase phase() const { return phase_; }
   const planning::PathModel& model() const { return *model_; }

@@ -41,6 +41,7 @@ class FeedbackTask final : public Task {
   std::string_view name() const override { return "feedback"; }
   void step(const Release& release) override;
   const Channel<FeedbackSample>& output() const { return output_; }
+  Channel<FeedbackSample>& output() { return output_; }
   // The tool position from the counters, by the nominal model (what the loop measures).
   Vec3 measure();
 
