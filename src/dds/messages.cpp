@@ -1,5 +1,6 @@
 #include "workcell/dds/messages.hpp"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace workcell::dds {
@@ -31,6 +32,26 @@ bool from_message(const workcell_dds_FeedbackSampleMsg& m, control::Stamped<cont
   out.value.output = m.output;
   out.value.actual = from_message(m.actual);
   out.value.active = m.active;
+  return true;
+}
+
+workcell_dds_CounterSampleMsg to_message(const control::Stamped<control::CounterSample>& s) {
+  workcell_dds_CounterSampleMsg m{};
+  m.time = s.time;
+  m.sequence_number = s.sequence;
+  m.release = s.value.release;
+  std::copy(s.value.registers.begin(), s.value.registers.end(), m.registers);
+  std::copy(s.value.preset_angles.begin(), s.value.preset_angles.end(), m.preset_angles);
+  return m;
+}
+
+bool from_message(const workcell_dds_CounterSampleMsg& m, control::Stamped<control::CounterSample>& out) {
+  if (m.release < 0) return false;
+  out.time = m.time;
+  out.sequence = m.sequence_number;
+  out.value.release = m.release;
+  std::copy(std::begin(m.registers), std::end(m.registers), out.value.registers.begin());
+  std::copy(std::begin(m.preset_angles), std::end(m.preset_angles), out.value.preset_angles.begin());
   return true;
 }
 

@@ -15,6 +15,16 @@ ChannelQos feedback_qos(std::chrono::nanoseconds period) {
   return q;
 }
 
+ChannelQos counters_qos(std::chrono::nanoseconds period) {
+  ChannelQos q;
+  // The feedback task unwraps the 16-bit counters sample by sample and is released by them: a lost
+  // sample is resent rather than skipped. A late joiner has nothing to do with old counters.
+  q.reliability = Reliability::reliable;
+  q.history_depth = 8;
+  q.period = period;
+  return q;
+}
+
 ChannelQos status_qos(std::chrono::nanoseconds period) {
   ChannelQos q;
   // A latest-value stream: every sample supersedes the one before, so a lost status is replaced a

@@ -71,3 +71,24 @@ TEST(DdsMessages, RejectsAPhaseThatDoesNotExist) {
   m.phase = -1;
   EXPECT_FALSE(dds::from_message(m, back));
 }
+
+TEST(DdsMessages, CounterSampleSurvivesTheRoundTripAndANegativeReleaseIsRefused) {
+  Stamped<control::CounterSample> s;
+  s.value.release = 12;
+  s.value.registers = {1, 65535, 300, 0, 40000, 7};
+  s.value.preset_angles = {0.1, -1.5, 3.0, 0.0, -0.25, 2.0};
+  s.time = 0.3456;
+  s.sequence = 13;
+  workcell_dds_CounterSampleMsg m = dds::to_message(s);
+  EXPECT_EQ(m.registers[1], 65535);
+  Stamped<control::CounterSample> back;
+  ASSERT_TRUE(dds::from_message(m, back));
+  EXPECT_EQ(back.value.release, 12);
+  EXPECT_EQ(back.value.registers, s.value.registers);
+  EXPECT_EQ(back.value.preset_angles, s.value.preset_angles);
+  EXPECT_EQ(back.time, 0.3456);
+  EXPECT_EQ(back.sequence, 13u);
+  m.release = -1;
+  EXPECT_FALSE(dds::from_message(m, back));
+  EXPECT_EQ(back.value.release, 12);  // unchanged
+}

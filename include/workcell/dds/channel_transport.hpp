@@ -67,4 +67,33 @@ class ChannelTransport final : public control::Transport<T> {
   Endpoint endpoint_;
 };
 
+// A channel read in this thread and published to other threads and processes: a local slot for
+// the readers here; a DDS writer end for those there, which publishes the newest value when told
+// (publish()), so that the thread can first do what is more urgent (send the robot its command).
+template <class T>
+class PublishedSlot final : public control::Transport<T> {
+ public:
+  PublishedSlot(const Participant& participant, const std::string& topic, const ChannelQos& qos)
+      : writer_(participant, topic, qos, End::writer) {}
+  void write(const control::Stamped<T>& value) override {
+    local_.write(value);
+    unpublished_ = true;
+  }
+  bool read_latest(control::Stamped<T>& out) const override { return local_.read_latest(out); }
+  bool read_next(control::Stamped<T>& out, std::uint64_t after) override { return local_.read_next(out, after); }
+  // Publishes the newest value, if not yet published.
+  void publish() {
+    control::Stamped<T> latest;
+    if (!unpublished_ || !local_.read_latest(latest)) return;
+    writer_.write(latest);
+    unpublished_ = false;
+  }
+  const ChannelTransport<T>& writer() const { return writer_; }
+
+ private:
+  control::LatestSlot<T> local_;
+  ChannelTransport<T> writer_;
+  bool unpublished_ = false;
+};
+
 }  // namespace workcell::dds

@@ -24,10 +24,18 @@ struct Message<control::CycleStatus> {
   static const dds_topic_descriptor_t& type() { return workcell_dds_CycleStatusMsg_desc; }
 };
 
+template <>
+struct Message<control::CounterSample> {
+  using Wire = workcell_dds_CounterSampleMsg;
+  static const dds_topic_descriptor_t& type() { return workcell_dds_CounterSampleMsg_desc; }
+};
+
 // from_message is false for a message no value could have produced (a phase CyclePhase does not
 // have); `out` is then unchanged.
 workcell_dds_FeedbackSampleMsg to_message(const control::Stamped<control::FeedbackSample>& s);
 bool from_message(const workcell_dds_FeedbackSampleMsg& m, control::Stamped<control::FeedbackSample>& out);
+workcell_dds_CounterSampleMsg to_message(const control::Stamped<control::CounterSample>& s);
+bool from_message(const workcell_dds_CounterSampleMsg& m, control::Stamped<control::CounterSample>& out);
 workcell_dds_CycleStatusMsg to_message(const control::Stamped<control::CycleStatus>& s);
 bool from_message(const workcell_dds_CycleStatusMsg& m, control::Stamped<control::CycleStatus>& out);
 

@@ -31,6 +31,9 @@ struct ChannelQos {
 
 // control::FeedbackSample, the feedback task's result u[k]: reliable, keep-last 8, transient-local.
 ChannelQos feedback_qos(std::chrono::nanoseconds period);
+// control::CounterSample, the joint counters for a feedback task elsewhere: reliable, keep-last 8,
+// volatile.
+ChannelQos counters_qos(std::chrono::nanoseconds period);
 // control::CycleStatus, published every sample: best-effort, keep-last 1, volatile.
 ChannelQos status_qos(std::chrono::nanoseconds period);
 
