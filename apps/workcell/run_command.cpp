@@ -1,13 +1,22 @@
-// workcell run SCENARIO [--set key=value]... [--out DIR] [--fifo-priority N] [--cpu N]... [--lock-memory] [--stats]
+// workcell run SCENARIO [--set key=value]... [--placement FILE [--process NAME]] [--cell HOST:PORT] [--out DIR]
+//              [--fifo-priority N] [--cpu N]... [--lock-memory] [--stats]
 #include <fmt/core.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <functional>
 #include <memory>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "child_process.hpp"
 #include "commands.hpp"
 #include "run_outputs.hpp"
+#include "workcell/placement/placement.hpp"
+#include "workcell/remote/feedback_host.hpp"
 #include "workcell/remote/remote_controller.hpp"
+#include "workcell/runtime/realtime.hpp"
 #include "workcell/runtime/runtime.hpp"
 #include "workcell/sim/realtime.hpp"
 #include "workcell/sim/scenario.hpp"
@@ -21,6 +30,9 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string out;
   std::string cell;
+  std::string placement;
+  std::string process;  // run only this process of the placement
+  std::string session;  // DDS topics of one run (default: the placement file's name)
   std::uint32_t chaos_packets = 0;
   std::optional<int> fifo_priority;
   std::vector<int> cpus;
@@ -45,17 +57,48 @@ void print_stats(const runtime::RunSnapshot& rt) {
   }
 }
 
-void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir) {
+// The scheduling of a thread: the placement's, unless the command line says otherwise.
+struct Scheduling {
+  std::optional<int> fifo_priority;
+  std::vector<int> cpus;
+};
+Scheduling scheduling(const RunOptions& o, const placement::ThreadPlacement& thread) {
+  return {o.fifo_priority ? o.fifo_priority : thread.fifo_priority, o.cpus.empty() ? thread.cpus : o.cpus};
+}
+
+void apply_to_this_thread(const Scheduling& s, bool quiet) {
+  std::vector<std::string> not_applied;
+  if (s.fifo_priority)
+    if (auto why = runtime::set_fifo_priority(*s.fifo_priority)) not_applied.push_back(*why);
+  if (!s.cpus.empty())
+    if (auto why = runtime::set_affinity(s.cpus)) not_applied.push_back(*why);
+  if (!quiet)
+    for (const auto& line : not_applied) fmt::print("  not applied: {}\n", line);
+}
+
+nlohmann::ordered_json host_json(const remote::FeedbackHostReport& r) {
+  return {{"releases", r.releases},
+          {"status_waits", r.status_waits},
+          {"stale_status", r.stale_status},
+          {"execution", runtime::to_json(r.execution)},
+          {"end", r.end}};
+}
+
+void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
+                      const std::string& cell, const std::optional<remote::FeedbackElsewhere>& elsewhere,
+                      const std::function<std::optional<remote::FeedbackHostReport>()>& finish_elsewhere) {
   remote::RemoteOptions options;
-  options.cell = link::LoopbackAddress::parse(o.cell);
+  options.cell = link::LoopbackAddress::parse(cell);
   options.chaos_packets = o.chaos_packets;
+  options.feedback_elsewhere = elsewhere;
   const auto result = remote::run_against_cell(scenario, options);
+  const auto host = finish_elsewhere();
   write_run_outputs(dir, result.run, o.quiet);
   const auto& c = result.counters;
   nlohmann::ordered_json j;
   j["format"] = "workcell-runtime-1";
   j["mode"] = "cell link";
-  j["cell"] = o.cell;
+  j["cell"] = cell;
   j["robot_states"] = result.states;
   j["commands"] = result.commands;
   j["chaos_packets"] = result.chaos_packets;
@@ -71,17 +114,23 @@ void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const 
                {"late", c.late},
                {"foreign", c.foreign}};
   j["link_lost"] = result.link_lost ? nlohmann::ordered_json(*result.link_lost) : nlohmann::ordered_json(nullptr);
+  if (const auto& f = result.feedback) {
+    j["feedback_elsewhere"] = {
+        {"counters_sent", f->counters_sent}, {"results", f->results}, {"late_results", f->late_results}};
+    if (host) j["feedback_elsewhere"]["host"] = host_json(*host);
+  }
   write_file(dir / "runtime.json", j.dump(2) + "\n");
-  if (!o.quiet && o.stats) fmt::print("  state to command: {}\n", j["state_to_command"].dump());
+  if (!o.quiet && o.stats) {
+    fmt::print("  state to command: {}\n", j["state_to_command"].dump());
+    if (j.contains("feedback_elsewhere")) fmt::print("  feedback elsewhere: {}\n", j["feedback_elsewhere"].dump());
+  }
 }
 
-void run_realtime(const RunOptions& o) {
-  const auto scenario = sim::load_scenario(o.scenario, o.overrides);
-  const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
-  if (!o.cell.empty()) return run_against_cell(o, scenario, dir);
+void run_in_process(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
+                    const Scheduling& link_thread) {
   sim::RealtimeOptions options;
-  options.fifo_priority = o.fifo_priority;
-  options.cpus = o.cpus;
+  options.fifo_priority = link_thread.fifo_priority;
+  options.cpus = link_thread.cpus;
   options.lock_memory = o.lock_memory;
   const auto result = sim::run_realtime(scenario, options);
   write_run_outputs(dir, result.run, o.quiet);
@@ -92,6 +141,107 @@ void run_realtime(const RunOptions& o) {
   if (o.stats) print_stats(result.runtime);
 }
 
+// The arguments that start another process of this run: the same scenario and placement.
+std::vector<std::string> process_args(const RunOptions& o, const std::string& process, const std::string& session) {
+  std::vector<std::string> args{"run",       o.scenario, "--placement", o.placement,
+                                "--process", process,    "--session",   session};
+  for (const auto& set : o.overrides) args.insert(args.end(), {"--set", set});
+  if (o.quiet) args.emplace_back("--quiet");
+  if (o.stats) args.emplace_back("--stats");
+  return args;
+}
+
+// A process of the placement that is not the link process: its feedback task.
+void run_feedback_process(const RunOptions& o, const sim::Scenario& scenario, const placement::Placement& p,
+                          const placement::ThreadPlacement& thread, const std::string& session) {
+  const auto s = scheduling(o, thread);
+  const auto report = remote::run_feedback_host(scenario, {p.dds_domain, session, s.fifo_priority, s.cpus});
+  if (o.quiet) return;
+  for (const auto& line : report.not_applied) fmt::print("  not applied: {}\n", line);
+  fmt::print("feedback task ({}): {} releases, {} waited for the cycle's status, {} with an older one; {}\n", o.process,
+             report.releases, report.status_waits, report.stale_status, report.end);
+  if (o.stats) fmt::print("  execution: {}\n", runtime::to_json(report.execution).dump());
+}
+
+void run_realtime(const RunOptions& o) {
+  const auto scenario = sim::load_scenario(o.scenario, o.overrides);
+  const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
+  const auto p = o.placement.empty() ? placement::single_thread() : placement::load(o.placement);
+  const auto layout = placement::resolve(p, scenario.controller);
+  // Processes started by hand meet on the placement's name; those this process starts, on its own.
+  std::string session = o.session;
+  if (session.empty()) session = o.placement.empty() ? "run" : std::filesystem::path(o.placement).stem().string();
+  if (o.session.empty() && o.process.empty()) session += fmt::format("-{}", getpid());
+  const auto& link_site = layout.cycle;
+  const auto& link_thread = p.processes[link_site.process].threads[link_site.thread];
+
+  if (!o.process.empty()) {  // one process, started by the link process or by hand
+    const auto pi = placement::process_index(p, o.process);
+    if (pi != link_site.process) {
+      if (!layout.feedback || layout.feedback->process != pi) {
+        if (!o.quiet) fmt::print("process {}: no task of this scenario runs here\n", o.process);
+        return;
+      }
+      return run_feedback_process(o, scenario, p, p.processes[pi].threads[layout.feedback->thread], session);
+    }
+  }
+  const auto link_scheduling = scheduling(o, link_thread);
+  if (!layout.feedback_elsewhere()) {
+    if (o.cell.empty()) return run_in_process(o, scenario, dir, link_scheduling);
+    apply_to_this_thread(link_scheduling, o.quiet);
+    return run_against_cell(o, scenario, dir, o.cell, std::nullopt, [] { return std::nullopt; });
+  }
+
+  // The feedback task away from the link thread: met over DDS, on a thread of this process or in a
+  // process of its own, started here unless this process was started by hand (--process).
+  const remote::FeedbackElsewhere elsewhere{p.dds_domain, session, std::chrono::milliseconds(10'000)};
+  std::vector<std::unique_ptr<ChildProcess>> children;
+  std::atomic<bool> stop_host{false};
+  std::optional<remote::FeedbackHostReport> host_report;
+  std::optional<std::thread> host_thread;
+  const auto& feedback_thread = p.processes[layout.feedback->process].threads[layout.feedback->thread];
+  if (layout.feedback->process == link_site.process) {
+    const auto s = scheduling(o, feedback_thread);
+    host_thread.emplace([&, s] {
+      host_report = remote::run_feedback_host(scenario, {p.dds_domain, session, s.fifo_priority, s.cpus}, &stop_host);
+    });
+  } else if (o.process.empty()) {
+    const auto& name = p.processes[layout.feedback->process].name;
+    children.push_back(std::make_unique<ChildProcess>(name, process_args(o, name, session), false));
+  }
+  // Without --cell, the simulated cell runs behind the links in a process of its own.
+  std::string cell = o.cell;
+  if (cell.empty()) {
+    std::vector<std::string> args{"cell", "serve", o.scenario, "--listen", "127.0.0.1:0"};
+    for (const auto& set : o.overrides) args.insert(args.end(), {"--set", set});
+    children.push_back(std::make_unique<ChildProcess>("cell emulator", args, true));
+    const auto port = children.back()->read_until(std::regex("listening on (127\\.0\\.0\\.1:[0-9]+)"),
+                                                  std::chrono::milliseconds(10'000));
+    if (!port) throw std::runtime_error("the cell emulator did not start: " + children.back()->output());
+    cell = *port;
+  }
+  apply_to_this_thread(link_scheduling, o.quiet);
+  // After the run the children end by themselves (the cell on the controller's bye, the feedback
+  // process when the counters stop); after a failure they are given no time.
+  auto finish = [&](std::chrono::milliseconds limit) -> std::optional<remote::FeedbackHostReport> {
+    stop_host = true;
+    if (host_thread) host_thread->join();
+    host_thread.reset();
+    for (auto& child : children) {
+      const auto status = child->wait(limit);
+      if (status != 0 && !o.quiet)
+        fmt::print("  the {} process ended {}\n", child->name(),
+                   status ? fmt::format("with status {}", *status) : std::string("by a signal"));
+    }
+    return host_report;
+  };
+  try {
+    run_against_cell(o, scenario, dir, cell, elsewhere, [&] { return finish(std::chrono::milliseconds(10'000)); });
+  } catch (...) {
+    finish(std::chrono::milliseconds(0));
+    throw;
+  }
+}
 }  // namespace
 
 void register_run_command(CLI::App& app) {
@@ -102,13 +252,22 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
   cmd->add_option("--set", opts->overrides, "Override a scenario key")->take_all();
   cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
+  cmd->add_option("--placement", opts->placement,
+                  "Placement file (TOML): the processes and threads the tasks run on (docs/runtime.md); default: "
+                  "every task on one thread");
+  cmd->add_option("--process", opts->process,
+                  "Run only this process of the placement (the others are started by hand, e.g. on other machines)");
+  cmd->add_option("--session", opts->session,
+                  "Name of this run on the DDS domain, the same for all its processes (default: the placement "
+                  "file's name)");
   cmd->add_option("--cell", opts->cell, "127.0.0.1:PORT of a cell emulator (workcell cell serve) to run against");
   cmd->add_option("--chaos-packets", opts->chaos_packets,
                   "With --cell: also send this many bad packets (replayed, reordered, corrupted, truncated, other "
                   "version) beside the commands, to test the cell's guard");
-  cmd->add_option("--fifo-priority", opts->fifo_priority, "SCHED_FIFO priority 1-99 (where permitted)")
+  cmd->add_option("--fifo-priority", opts->fifo_priority,
+                  "SCHED_FIFO priority 1-99 of the link thread, where permitted (overrides the placement)")
       ->check(CLI::Range(1, 99));
-  cmd->add_option("--cpu", opts->cpus, "Pin the cell thread to this CPU (repeatable)");
+  cmd->add_option("--cpu", opts->cpus, "Pin the link thread to this CPU (repeatable; overrides the placement)");
   cmd->add_flag("--lock-memory", opts->lock_memory, "Lock the process's memory (mlockall, where permitted)");
   cmd->add_flag("--stats", opts->stats, "Print the per-task statistics of runtime.json");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");

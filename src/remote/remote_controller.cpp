@@ -3,11 +3,15 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "workcell/control/controller.hpp"
+#include "workcell/dds/channel_transport.hpp"
 #include "workcell/link/session.hpp"
 #include "workcell/remote/cell_link.hpp"
+#include "workcell/remote/feedback_host.hpp"
 #include "workcell/runtime/statistics.hpp"
 #include "workcell/sim/recorder.hpp"
 
@@ -32,26 +36,135 @@ link::RobotConfig connect(link::Session& session, std::chrono::milliseconds limi
   throw std::runtime_error("the cell did not answer (no robot configuration) within the connect timeout");
 }
 
-// The controller's tasks, released by the cell's packets in the order the simulator releases them.
+std::chrono::nanoseconds ns(double seconds) { return std::chrono::nanoseconds(std::llround(seconds * 1e9)); }
+
+// The link thread's end of a feedback task elsewhere (feedback_host.hpp): it publishes the cycle's
+// status every sample and the counters at the task's releases, and reads the task's results.
+class RemoteFeedback {
+ public:
+  RemoteFeedback(const sim::Scenario& s, const FeedbackElsewhere& o)
+      : participant_(o.dds_domain),
+        topics_(feedback_topics(o.session)),
+        period_(s.controller.feedback->sample_period),
+        status_(std::make_unique<dds::PublishedSlot<control::CycleStatus>>(
+            participant_, topics_.status, dds::status_qos(ns(s.controller.timing.sample_period)))),
+        results_(std::make_unique<dds::ChannelTransport<control::FeedbackSample>>(
+            participant_, topics_.results, dds::feedback_qos(ns(period_)), dds::End::reader)),
+        status_slot_(status_.get()),
+        results_reader_(results_.get()) {
+    auto counters = std::make_unique<dds::ChannelTransport<control::CounterSample>>(
+        participant_, topics_.counters, dds::counters_qos(ns(period_)), dds::End::writer);
+    counters_writer_ = counters.get();
+    counters_.use(std::move(counters));
+  }
+
+  // Until the feedback task's end has matched every channel; throws std::runtime_error after `limit`.
+  void join(std::chrono::milliseconds limit) const {
+    const auto until = Clock::now() + limit;
+    while (status_slot_->writer().matched() == 0 || counters_writer_->matched() == 0 ||
+           results_reader_->matched() == 0) {
+      if (Clock::now() > until)
+        throw std::runtime_error(fmt::format(
+            "the feedback task's thread or process did not meet this one on DDS domain {} within {} ms (topics {}, "
+            "{}, {})",
+            participant_.domain_id(), limit.count(), topics_.status, topics_.counters, topics_.results));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  // Hands the channels to the controller, before its first release.
+  void wire(control::Controller& controller) {
+    controller.status_channel().use(std::move(status_));
+    controller.feedback_input()->use(std::move(results_));
+  }
+  // The counters of a release of the feedback task, read now (at the cycle's release).
+  void release(std::int64_t release, const plant::JointEncoderBoard& board, double t) {
+    pending_ = {release, board.registers(), board.preset_angles()};
+    pending_time_ = t;
+  }
+  // Once the command is on its way: publishes the cycle's status and the counters of a release
+  // (in that order, as simulate releases the tasks), then, for the record, waits up to half a
+  // period for the task's answer (its result of the release before), so that the trace holds what
+  // simulate's does. The path task reads that result next period.
+  void after_command() {
+    status_slot_->publish();
+    if (!pending_) return;
+    const std::int64_t release = pending_->release;
+    counters_.publish(*pending_, pending_time_);
+    pending_.reset();
+    ++report_.counters_sent;
+    if (release < 1) return;
+    const auto until = Clock::now() + ns(period_ / 2);
+    control::Stamped<control::FeedbackSample> r;
+    for (;;) {
+      while (results_reader_->read_next(r, 0)) {
+        ++report_.results;
+        if (r.sequence >= static_cast<std::uint64_t>(release)) {
+          unanswered_ = 0;
+          return;
+        }
+      }
+      const auto left = until - Clock::now();
+      if (left <= Clock::duration::zero() || !results_reader_->wait(left)) break;
+    }
+    ++report_.late_results;
+    ++unanswered_;
+  }
+  // The task has not answered for kLostAfter releases in a row: its thread or process is gone or
+  // stalled, and the path task would go on with a stale correction.
+  std::optional<std::string> lost() const {
+    if (unanswered_ < kLostAfter) return std::nullopt;
+    return fmt::format("feedback lost: no result from the feedback task for {} releases", kLostAfter);
+  }
+  FeedbackLink report() const {
+    FeedbackLink out = report_;
+    return out;
+  }
+
+ private:
+  dds::Participant participant_;
+  FeedbackTopics topics_;
+  double period_;
+  std::unique_ptr<dds::PublishedSlot<control::CycleStatus>> status_;
+  std::unique_ptr<dds::ChannelTransport<control::FeedbackSample>> results_;
+  dds::PublishedSlot<control::CycleStatus>* status_slot_;
+  dds::ChannelTransport<control::FeedbackSample>* results_reader_;
+  const dds::ChannelTransport<control::CounterSample>* counters_writer_ = nullptr;
+  control::Channel<control::CounterSample> counters_;
+  std::optional<control::CounterSample> pending_;
+  double pending_time_ = 0.0;
+  FeedbackLink report_;
+  static constexpr int kLostAfter = 3;
+  int unanswered_ = 0;
+};
+
+// The controller's tasks, released by the cell's packets in the order the simulator releases them;
+// a feedback task elsewhere is released by the counters sent to it.
 class Releases {
  public:
-  Releases(const control::Controller& controller, double sample_period) {
+  Releases(const control::Controller& controller, double sample_period, RemoteFeedback* remote,
+           const plant::JointEncoderBoard& board)
+      : remote_(remote), board_(board) {
     const auto slots = controller.tasks();
     vision_ = slots[0].task;
     cycle_ = slots[1].task;
-    if (slots.size() > 2) {
-      feedback_ = slots[2].task;
-      feedback_every_ = std::max<std::int64_t>(1, std::llround(slots[2].period / sample_period));
-    }
+    if (slots.size() > 2) feedback_ = slots[2].task;
+    if (const auto& f = controller.config().feedback)
+      feedback_every_ = std::max<std::int64_t>(1, std::llround(f->sample_period / sample_period));
   }
   void sensor(double t) { vision_->step({vision_index_++, t, t}); }
   void robot(double t) {
     cycle_->step({cycle_index_, t, t});
-    if (feedback_ && cycle_index_ % feedback_every_ == 0) feedback_->step({cycle_index_ / feedback_every_, t, t});
+    if (cycle_index_ % feedback_every_ == 0) {
+      const std::int64_t release = cycle_index_ / feedback_every_;
+      if (feedback_) feedback_->step({release, t, t});
+      if (remote_) remote_->release(release, board_, t);
+    }
     ++cycle_index_;
   }
 
  private:
+  RemoteFeedback* remote_;
+  const plant::JointEncoderBoard& board_;
   control::Task* vision_ = nullptr;
   control::Task* cycle_ = nullptr;
   control::Task* feedback_ = nullptr;
@@ -113,16 +226,25 @@ class Chaos {
 
 RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options) {
   if (auto issues = sim::validate(s); !issues.empty()) throw config::Error(std::move(issues));
+  // A feedback task elsewhere meets this thread before the cell is called: once the robot streams,
+  // every period needs its command.
+  std::optional<RemoteFeedback> remote_feedback;
+  if (options.feedback_elsewhere && s.controller.feedback) {
+    remote_feedback.emplace(s, *options.feedback_elsewhere);
+    remote_feedback->join(options.feedback_elsewhere->join_timeout);
+  }
   link::UdpEndpoint endpoint({0});
   link::Session session(endpoint, options.cell);
   CellLink cell(connect(session, options.connect_timeout));
-  control::Controller controller(s.controller, cell.ports());
+  control::Controller controller(s.controller, cell.ports(),
+                                 remote_feedback ? control::FeedbackSite::elsewhere : control::FeedbackSite::here);
+  if (remote_feedback) remote_feedback->wire(controller);
   const double tau_s = s.controller.timing.sample_period;
   const auto substeps = std::max<std::int64_t>(1, std::llround(tau_s / s.simulation.fine_step));
   const auto& robot = s.plant.motion_controller;
   sim::Recorder recorder(s, controller, {}, robot.preparatory_delay + robot.sample_period,
                          tau_s / static_cast<double>(substeps));
-  Releases releases(controller, tau_s);
+  Releases releases(controller, tau_s, remote_feedback ? &*remote_feedback : nullptr, cell);
   Chaos chaos(endpoint, options.cell, options.chaos_packets);
 
   RemoteRun out;
@@ -176,6 +298,10 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             state_to_command.add(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - arrived).count());
             chaos.after(command, session.last_sent(), packet.header.stamp.sequence);
             ++out.commands;
+            if (remote_feedback) {
+              remote_feedback->after_command();
+              if ((out.link_lost = remote_feedback->lost())) running = false;
+            }
             if (has_pending_step && pending_truth) recorder.fine_step(pending_step_time, *pending_truth);
             has_pending_step = false;
             const auto registers = cell.registers();
@@ -192,6 +318,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   out.counters = session.counters();
   out.chaos_packets = chaos.sent();
   out.resent_commands = cell.resent_commands();
+  if (remote_feedback) out.feedback = remote_feedback->report();
   const auto preset = cell.preset_angles();
   const bool counters = s.plant.arm.has_joints() && s.controller.counter_model && s.controller.counter_model->encoders;
   sim::PlantDetails details{cell.refusal_detail(), cell.faulted() ? "the robot reported a fault" : ""};

@@ -112,6 +112,73 @@ TEST_F(CellLink, TwoProcessesSynchroniseAsTheSimulatorDoes) {
   EXPECT_EQ(rt["link"]["accepted"], rt["link"]["received"]);  // nothing the cell sent was dropped
 }
 
+const std::string kFeedbackProcess = WORKCELL_SOURCE_DIR "/placement/feedback-process.toml";
+
+// The synchronisation error of two runs' summaries, within 0.1 mm.
+void expect_same_synchronisation(const nlohmann::json& a, const nlohmann::json& b) {
+  ASSERT_TRUE(b.is_object()) << b.dump();
+  for (const char* k : {"max", "rms", "mean", "peak_to_peak"})
+    EXPECT_NEAR(b[k].get<double>(), a[k].get<double>(), 0.1) << k;
+}
+
+TEST_F(CellLink, TheFeedbackTaskInAThirdProcessOverDdsSynchronisesAsTheSimulatorDoes) {
+  const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto cell = serve(kFeedback);
+  // The only change from the two-process test: the placement file (the run starts the feedback
+  // process itself).
+  auto ctl = controller(kFeedback, cell, {"--placement", kFeedbackProcess});
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output();
+  EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
+  expect_same_synchronisation(json(dir_ / "sim/summary.json")["sync_error_mm"],
+                              json(dir_ / "run/summary.json")["sync_error_mm"]);
+  EXPECT_EQ(json(dir_ / "run/summary.json")["status"], "ok") << slurp(dir_ / "run/summary.json");
+  const auto rt = json(dir_ / "run/runtime.json");
+  const auto& f = rt["feedback_elsewhere"];
+  ASSERT_TRUE(f.is_object()) << rt.dump();
+  // One counters sample per feedback release (here every robot period), each answered.
+  EXPECT_EQ(f["counters_sent"], rt["robot_states"]);
+  EXPECT_GE(f["results"].get<int>(), f["counters_sent"].get<int>() - 1 - f["late_results"].get<int>());
+}
+
+TEST_F(CellLink, WithoutACellTheRunStartsTheEmulatorAndRunsTheFeedbackOnAThreadOfItsOwn) {
+  const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto r =
+      run("run " + kFeedback + " --quiet --placement " WORKCELL_SOURCE_DIR "/placement/feedback-thread.toml --out " +
+          (dir_ / "run").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_same_synchronisation(json(dir_ / "sim/summary.json")["sync_error_mm"],
+                              json(dir_ / "run/summary.json")["sync_error_mm"]);
+  const auto rt = json(dir_ / "run/runtime.json");
+  EXPECT_EQ(rt["mode"], "cell link");
+  const auto& host = rt["feedback_elsewhere"]["host"];
+  ASSERT_TRUE(host.is_object()) << rt.dump();
+  EXPECT_EQ(host["releases"], rt["feedback_elsewhere"]["counters_sent"]);
+  EXPECT_EQ(host["execution"]["count"], host["releases"]);
+}
+
+TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheFeedbackProcessIsKilled) {
+  const auto cell = serve(kFeedback);
+  // Both processes started by hand, as on two machines: they meet on the session's topics.
+  Background feedback(
+      {"run", kFeedback, "--placement", kFeedbackProcess, "--process", "feedback", "--session", "killed_feedback"},
+      dir_ / "feedback.log");
+  auto ctl = controller(kFeedback, cell,
+                        {"--placement", kFeedbackProcess, "--process", "controller", "--session", "killed_feedback"});
+  std::this_thread::sleep_for(9s);  // synchronising
+  feedback.kill_now();
+  feedback.wait();
+  EXPECT_EQ(ctl->wait(), 0) << ctl->output();
+  EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
+  const auto summary = json(dir_ / "run/summary.json");
+  EXPECT_EQ(summary["status"], "aborted") << summary.dump();
+  EXPECT_NE(summary["reason"].get<std::string>().find("feedback lost: no result from the feedback task for 3"),
+            std::string::npos)
+      << summary.dump();
+  EXPECT_GE(json(dir_ / "run/runtime.json")["feedback_elsewhere"]["late_results"].get<int>(), 3);
+}
+
 TEST_F(CellLink, ABurstOfBadPacketsIsDroppedAndCountedAndTheMotionIsUnaffected) {
   const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
   ASSERT_EQ(sim.status, 0) << sim.err;

@@ -17,6 +17,13 @@
 
 namespace workcell::remote {
 
+// The feedback task on another thread or process (placement/): met over DDS (feedback_host.hpp).
+struct FeedbackElsewhere {
+  std::uint32_t dds_domain = 0;
+  std::string session;
+  std::chrono::milliseconds join_timeout{10'000};  // for its endpoints to match, before the cell is called
+};
+
 struct RemoteOptions {
   link::LoopbackAddress cell;
   std::chrono::milliseconds connect_timeout{10'000};
@@ -24,6 +31,15 @@ struct RemoteOptions {
   // Testing the cell's guard: this many bad packets in all, sent beside the commands (replayed,
   // reordered, corrupted, truncated, of another version); the cell must drop every one.
   std::uint32_t chaos_packets = 0;
+  std::optional<FeedbackElsewhere> feedback_elsewhere;
+};
+
+// How the results of a feedback task elsewhere came back.
+struct FeedbackLink {
+  std::uint64_t counters_sent = 0, results = 0;
+  // Results not in within half a period of the counters they answer: the path task used an older
+  // one (and the record shows it).
+  std::uint64_t late_results = 0;
 };
 
 struct RemoteRun {
@@ -34,6 +50,7 @@ struct RemoteRun {
   std::uint64_t resent_commands = 0;         // commands the robot missed, their counts sent again
   runtime::SeriesSnapshot state_to_command;  // per robot state: its arrival to the command on the wire
   std::optional<std::string> link_lost;      // why the run ended early
+  std::optional<FeedbackLink> feedback;      // when the feedback task ran elsewhere
 };
 
 // Throws std::runtime_error when the cell does not answer within connect_timeout.
