@@ -16,7 +16,10 @@ namespace {
 
 // The cell, one release of its thread at a time: the plant catches up with the thread's release
 // index (a late release steps the cell more than once, so cell time keeps with the clock), the
-// controller's packets are taken as they came, and the cell's are sent.
+// controller's packets are taken as they came, and the cell's are sent. The controller has τs of
+// wall-clock time from a robot state's sending to answer it, as with a real robot: when the cell
+// catches up, it waits for that answer before opening the next period, so that its own late
+// wake-ups (this is no real-time kernel) are never counted against the controller.
 class EmulatedCell final : public control::Task {
  public:
   EmulatedCell(const sim::Scenario& s, link::Session& session, const EmulatorOptions& options)
@@ -49,6 +52,7 @@ class EmulatedCell final : public control::Task {
     receive();
     // Catching up after a late release, take what came between the steps too.
     while (tick_ <= release.index && !over_.load(std::memory_order_relaxed)) {
+      if (tick_ % substeps_ == 0) await_command();
       advance_one();
       receive();
     }
@@ -69,6 +73,23 @@ class EmulatedCell final : public control::Task {
       if (status == link::ReceiveStatus::rejected) continue;
       if (const auto* command = std::get_if<link::RobotCommand>(&packet.message)) apply(*command);
       if (std::holds_alternative<link::Bye>(packet.message)) finish("the controller said bye");
+    }
+    report_.counters = session_.counters();
+  }
+
+  // Before a period opens: the answer to the open one, until τs after its state went out.
+  void await_command() {
+    if (!state_sent_at_) return;
+    const auto deadline = *state_sent_at_ + period_;
+    link::Packet packet;
+    for (auto now = Clock::now(); !commanded_ && !stopped_ && now < deadline; now = Clock::now()) {
+      const auto status = session_.receive(packet, deadline - now);
+      if (status == link::ReceiveStatus::accepted) {
+        if (const auto* command = std::get_if<link::RobotCommand>(&packet.message)) apply(*command);
+        if (std::holds_alternative<link::Bye>(packet.message)) finish("the controller said bye");
+      } else if (status != link::ReceiveStatus::rejected) {
+        break;  // nothing came
+      }
     }
     report_.counters = session_.counters();
   }
@@ -160,6 +181,7 @@ class EmulatedCell final : public control::Task {
     state.command_result = stopped_ || arm_fault ? link::CommandResult::not_ready : last_result_;
     if (const auto* board = plant_.encoders()) state.joint_registers = board->registers();
     session_.send(state);
+    state_sent_at_ = Clock::now();
     open_state_sequence_ = session_.last_sent();
     ++report_.periods;
   }
@@ -169,6 +191,7 @@ class EmulatedCell final : public control::Task {
     report_.end = std::move(why);
   }
 
+  using Clock = std::chrono::steady_clock;
   const sim::Scenario& scenario_;
   const EmulatorOptions& options_;
   const std::int64_t substeps_;
@@ -181,6 +204,9 @@ class EmulatedCell final : public control::Task {
   plant::CameraPort::DetectorEvent detection_;
   std::int64_t detection_counts_ = 0;
   std::uint32_t open_state_sequence_ = 0;
+  std::optional<Clock::time_point> state_sent_at_;  // of the open period's robot state
+  Clock::duration period_ = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(scenario_.plant.motion_controller.sample_period));
   std::uint64_t open_period_ = 0;
   bool commanded_ = false;
   bool stopped_ = false;
