@@ -42,8 +42,9 @@ std::chrono::nanoseconds ns(double seconds) { return std::chrono::nanoseconds(st
 // status every sample and the counters at the task's releases, and reads the task's results.
 class RemoteFeedback {
  public:
-  RemoteFeedback(const sim::Scenario& s, const FeedbackElsewhere& o)
-      : participant_(o.dds_domain),
+  RemoteFeedback(const sim::Scenario& s, const FeedbackElsewhere& o, int lost_after)
+      : lost_after_(lost_after),
+        participant_(o.dds_domain),
         topics_(feedback_topics(o.session)),
         period_(s.controller.feedback->sample_period),
         status_(std::make_unique<dds::PublishedSlot<control::CycleStatus>>(
@@ -109,11 +110,12 @@ class RemoteFeedback {
     ++report_.late_results;
     ++unanswered_;
   }
-  // The task has not answered for kLostAfter releases in a row: its thread or process is gone or
-  // stalled, and the path task would go on with a stale correction.
+  // The task has not answered for lost_after releases in a row (as many as the robot's periods
+  // that make a lost link): its thread or process is gone or stalled, and the path task would go
+  // on with a stale correction.
   std::optional<std::string> lost() const {
-    if (unanswered_ < kLostAfter) return std::nullopt;
-    return fmt::format("feedback lost: no result from the feedback task for {} releases", kLostAfter);
+    if (unanswered_ < lost_after_) return std::nullopt;
+    return fmt::format("feedback lost: no result from the feedback task for {} releases", lost_after_);
   }
   FeedbackLink report() const {
     FeedbackLink out = report_;
@@ -121,6 +123,7 @@ class RemoteFeedback {
   }
 
  private:
+  int lost_after_;
   dds::Participant participant_;
   FeedbackTopics topics_;
   double period_;
@@ -133,7 +136,6 @@ class RemoteFeedback {
   std::optional<control::CounterSample> pending_;
   double pending_time_ = 0.0;
   FeedbackLink report_;
-  static constexpr int kLostAfter = 3;
   int unanswered_ = 0;
 };
 
@@ -230,7 +232,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   // every period needs its command.
   std::optional<RemoteFeedback> remote_feedback;
   if (options.feedback_elsewhere && s.controller.feedback) {
-    remote_feedback.emplace(s, *options.feedback_elsewhere);
+    remote_feedback.emplace(s, *options.feedback_elsewhere, options.link_loss_periods);
     remote_feedback->join(options.feedback_elsewhere->join_timeout);
   }
   link::UdpEndpoint endpoint({0});

@@ -173,10 +173,10 @@ TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheFeedbackProcessIsKilled) {
   EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
   const auto summary = json(dir_ / "run/summary.json");
   EXPECT_EQ(summary["status"], "aborted") << summary.dump();
-  EXPECT_NE(summary["reason"].get<std::string>().find("feedback lost: no result from the feedback task for 3"),
+  EXPECT_NE(summary["reason"].get<std::string>().find("feedback lost: no result from the feedback task for 4"),
             std::string::npos)
       << summary.dump();
-  EXPECT_GE(json(dir_ / "run/runtime.json")["feedback_elsewhere"]["late_results"].get<int>(), 3);
+  EXPECT_GE(json(dir_ / "run/runtime.json")["feedback_elsewhere"]["late_results"].get<int>(), 4);
 }
 
 TEST_F(CellLink, ABurstOfBadPacketsIsDroppedAndCountedAndTheMotionIsUnaffected) {
