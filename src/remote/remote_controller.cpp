@@ -42,8 +42,9 @@ std::chrono::nanoseconds ns(double seconds) { return std::chrono::nanoseconds(st
 // status every sample and the counters at the task's releases, and reads the task's results.
 class RemoteFeedback {
  public:
-  RemoteFeedback(const sim::Scenario& s, const FeedbackElsewhere& o, int lost_after)
+  RemoteFeedback(const sim::Scenario& s, const FeedbackElsewhere& o, int lost_after, Clock::duration lost_min)
       : lost_after_(lost_after),
+        lost_min_(lost_min),
         participant_(o.dds_domain),
         topics_(feedback_topics(o.session)),
         period_(s.controller.feedback->sample_period),
@@ -101,6 +102,7 @@ class RemoteFeedback {
         ++report_.results;
         if (r.sequence >= static_cast<std::uint64_t>(release)) {
           unanswered_ = 0;
+          last_answer_ = Clock::now();
           return;
         }
       }
@@ -110,11 +112,11 @@ class RemoteFeedback {
     ++report_.late_results;
     ++unanswered_;
   }
-  // The task has not answered for lost_after releases in a row (as many as the robot's periods
-  // that make a lost link): its thread or process is gone or stalled, and the path task would go
-  // on with a stale correction.
+  // The task has not answered for lost_after releases in a row and the link's loss time (the rule
+  // of a lost link): its thread or process is gone or stalled, and the path task would go on with a
+  // stale correction.
   std::optional<std::string> lost() const {
-    if (unanswered_ < lost_after_) return std::nullopt;
+    if (unanswered_ < lost_after_ || Clock::now() - last_answer_ < lost_min_) return std::nullopt;
     return fmt::format("feedback lost: no result from the feedback task for {} releases", lost_after_);
   }
   FeedbackLink report() const {
@@ -124,6 +126,8 @@ class RemoteFeedback {
 
  private:
   int lost_after_;
+  Clock::duration lost_min_;
+  Clock::time_point last_answer_ = Clock::now();
   dds::Participant participant_;
   FeedbackTopics topics_;
   double period_;
@@ -232,7 +236,8 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   // every period needs its command.
   std::optional<RemoteFeedback> remote_feedback;
   if (options.feedback_elsewhere && s.controller.feedback) {
-    remote_feedback.emplace(s, *options.feedback_elsewhere, options.link_loss_periods);
+    remote_feedback.emplace(s, *options.feedback_elsewhere, options.link_loss_periods,
+                            std::chrono::duration_cast<Clock::duration>(options.link_loss_min));
     remote_feedback->join(options.feedback_elsewhere->join_timeout);
   }
   link::UdpEndpoint endpoint({0});
@@ -257,14 +262,15 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   std::optional<sim::PlantTruth> pending_truth;
   bool started = false, running = true;
   auto last_state = Clock::now();
-  const auto loss =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.link_loss_periods * tau_s));
+  const auto loss = std::max(
+      std::chrono::duration_cast<Clock::duration>(options.link_loss_min),
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.link_loss_periods * tau_s)));
   link::Packet packet;
   while (running) {
     const auto status = session.receive(packet, std::chrono::milliseconds(2));
     if (started && Clock::now() - last_state > loss) {
-      out.link_lost = fmt::format("link lost: no robot state for {} periods ({:.1f} ms)", options.link_loss_periods,
-                                  options.link_loss_periods * tau_s * 1e3);
+      out.link_lost = fmt::format("link lost: no robot state for {:.1f} ms",
+                                  std::chrono::duration<double, std::milli>(loss).count());
       break;
     }
     if (status != link::ReceiveStatus::accepted) continue;

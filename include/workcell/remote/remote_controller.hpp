@@ -27,7 +27,11 @@ struct FeedbackElsewhere {
 struct RemoteOptions {
   link::LoopbackAddress cell;
   std::chrono::milliseconds connect_timeout{10'000};
-  std::uint16_t link_loss_periods = 4;  // robot periods without a state: the link is lost
+  // Robot periods without a state that make the link lost, but never less than link_loss_min: a host
+  // without a real-time kernel stalls for tens of milliseconds now and then, and the robot holds on
+  // its own after its command timeout anyway.
+  std::uint16_t link_loss_periods = 4;
+  std::chrono::milliseconds link_loss_min{100};
   // Testing the cell's guard: this many bad packets in all, sent beside the commands (replayed,
   // reordered, corrupted, truncated, of another version); the cell must drop every one.
   std::uint32_t chaos_packets = 0;
