@@ -16,7 +16,6 @@
 #include "workcell/placement/placement.hpp"
 #include "workcell/remote/feedback_host.hpp"
 #include "workcell/remote/remote_controller.hpp"
-#include "workcell/runtime/realtime.hpp"
 #include "workcell/runtime/runtime.hpp"
 #include "workcell/sim/realtime.hpp"
 #include "workcell/sim/scenario.hpp"
@@ -66,16 +65,6 @@ Scheduling scheduling(const RunOptions& o, const placement::ThreadPlacement& thr
   return {o.fifo_priority ? o.fifo_priority : thread.fifo_priority, o.cpus.empty() ? thread.cpus : o.cpus};
 }
 
-void apply_to_this_thread(const Scheduling& s, bool quiet) {
-  std::vector<std::string> not_applied;
-  if (s.fifo_priority)
-    if (auto why = runtime::set_fifo_priority(*s.fifo_priority)) not_applied.push_back(*why);
-  if (!s.cpus.empty())
-    if (auto why = runtime::set_affinity(s.cpus)) not_applied.push_back(*why);
-  if (!quiet)
-    for (const auto& line : not_applied) fmt::print("  not applied: {}\n", line);
-}
-
 nlohmann::ordered_json host_json(const remote::FeedbackHostReport& r) {
   return {{"releases", r.releases},
           {"status_waits", r.status_waits},
@@ -85,13 +74,18 @@ nlohmann::ordered_json host_json(const remote::FeedbackHostReport& r) {
 }
 
 void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
-                      const std::string& cell, const std::optional<remote::FeedbackElsewhere>& elsewhere,
+                      const std::string& cell, const Scheduling& link_thread,
+                      const std::optional<remote::FeedbackElsewhere>& elsewhere,
                       const std::function<std::optional<remote::FeedbackHostReport>()>& finish_elsewhere) {
   remote::RemoteOptions options;
   options.cell = link::LoopbackAddress::parse(cell);
   options.chaos_packets = o.chaos_packets;
   options.feedback_elsewhere = elsewhere;
+  options.fifo_priority = link_thread.fifo_priority;
+  options.cpus = link_thread.cpus;
   const auto result = remote::run_against_cell(scenario, options);
+  if (!o.quiet)
+    for (const auto& line : result.not_applied) fmt::print("  not applied: {}\n", line);
   const auto host = finish_elsewhere();
   write_run_outputs(dir, result.run, o.quiet);
   const auto& c = result.counters;
@@ -188,8 +182,7 @@ void run_realtime(const RunOptions& o) {
   const auto link_scheduling = scheduling(o, link_thread);
   if (!layout.feedback_elsewhere()) {
     if (o.cell.empty()) return run_in_process(o, scenario, dir, link_scheduling);
-    apply_to_this_thread(link_scheduling, o.quiet);
-    return run_against_cell(o, scenario, dir, o.cell, std::nullopt, [] { return std::nullopt; });
+    return run_against_cell(o, scenario, dir, o.cell, link_scheduling, std::nullopt, [] { return std::nullopt; });
   }
 
   // The feedback task away from the link thread: met over DDS, on a thread of this process or in a
@@ -220,7 +213,6 @@ void run_realtime(const RunOptions& o) {
     if (!port) throw std::runtime_error("the cell emulator did not start: " + children.back()->output());
     cell = *port;
   }
-  apply_to_this_thread(link_scheduling, o.quiet);
   // After the run the children end by themselves (the cell on the controller's bye, the feedback
   // process when the counters stop); after a failure they are given no time.
   auto finish = [&](std::chrono::milliseconds limit) -> std::optional<remote::FeedbackHostReport> {
@@ -236,7 +228,8 @@ void run_realtime(const RunOptions& o) {
     return host_report;
   };
   try {
-    run_against_cell(o, scenario, dir, cell, elsewhere, [&] { return finish(std::chrono::milliseconds(10'000)); });
+    run_against_cell(o, scenario, dir, cell, link_scheduling, elsewhere,
+                     [&] { return finish(std::chrono::milliseconds(10'000)); });
   } catch (...) {
     finish(std::chrono::milliseconds(0));
     throw;

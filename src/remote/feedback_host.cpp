@@ -47,10 +47,6 @@ FeedbackHostReport run_feedback_host(const sim::Scenario& s, const FeedbackHostO
     throw config::Error(
         {{s.source, 0, "feedback.enabled", "the placement runs a feedback task; the scenario has none"}});
   FeedbackHostReport report;
-  if (o.fifo_priority)
-    if (auto why = runtime::set_fifo_priority(*o.fifo_priority)) report.not_applied.push_back(*why);
-  if (!o.cpus.empty())
-    if (auto why = runtime::set_affinity(o.cpus)) report.not_applied.push_back(*why);
 
   const double tau_s = s.controller.timing.sample_period;
   const double period = s.controller.feedback->sample_period;
@@ -65,6 +61,11 @@ FeedbackHostReport run_feedback_host(const sim::Scenario& s, const FeedbackHostO
                                                          dds::End::reader);
   auto results = std::make_unique<dds::ChannelTransport<control::FeedbackSample>>(
       participant, topics.results, dds::feedback_qos(ns(period)), dds::End::writer);
+  // Once Cyclone's threads exist: they keep the ordinary scheduling.
+  if (o.fifo_priority)
+    if (auto why = runtime::set_fifo_priority(*o.fifo_priority)) report.not_applied.push_back(*why);
+  if (!o.cpus.empty())
+    if (auto why = runtime::set_affinity(o.cpus)) report.not_applied.push_back(*why);
 
   std::optional<CountersBoard> board;
   std::optional<control::FeedbackTask> task;

@@ -12,6 +12,7 @@
 #include "workcell/link/session.hpp"
 #include "workcell/remote/cell_link.hpp"
 #include "workcell/remote/feedback_host.hpp"
+#include "workcell/runtime/realtime.hpp"
 #include "workcell/runtime/statistics.hpp"
 #include "workcell/sim/recorder.hpp"
 
@@ -240,6 +241,11 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
                             std::chrono::duration_cast<Clock::duration>(options.link_loss_min));
     remote_feedback->join(options.feedback_elsewhere->join_timeout);
   }
+  RemoteRun out;
+  if (options.fifo_priority)
+    if (auto why = runtime::set_fifo_priority(*options.fifo_priority)) out.not_applied.push_back(*why);
+  if (!options.cpus.empty())
+    if (auto why = runtime::set_affinity(options.cpus)) out.not_applied.push_back(*why);
   link::UdpEndpoint endpoint({0});
   link::Session session(endpoint, options.cell);
   CellLink cell(connect(session, options.connect_timeout));
@@ -254,7 +260,6 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   Releases releases(controller, tau_s, remote_feedback ? &*remote_feedback : nullptr, cell);
   Chaos chaos(endpoint, options.cell, options.chaos_packets);
 
-  RemoteRun out;
   runtime::Series state_to_command(runtime::HistogramLayout{});  // recorded and read on this thread
   // The last sensor state's time, not yet recorded (a plain pair: GCC misreads an optional here).
   bool has_pending_step = false;

@@ -36,6 +36,11 @@ struct RemoteOptions {
   // reordered, corrupted, truncated, of another version); the cell must drop every one.
   std::uint32_t chaos_packets = 0;
   std::optional<FeedbackElsewhere> feedback_elsewhere;
+  // The link thread's (the calling thread's) scheduling, where permitted. Applied after the DDS
+  // entities exist, so that Cyclone's own threads keep the ordinary scheduling and never take
+  // the link thread's CPU at its priority.
+  std::optional<int> fifo_priority;
+  std::vector<int> cpus;
 };
 
 // How the results of a feedback task elsewhere came back.
@@ -55,6 +60,7 @@ struct RemoteRun {
   runtime::SeriesSnapshot state_to_command;  // per robot state: its arrival to the command on the wire
   std::optional<std::string> link_lost;      // why the run ended early
   std::optional<FeedbackLink> feedback;      // when the feedback task ran elsewhere
+  std::vector<std::string> not_applied;      // scheduling this machine did not allow
 };
 
 // Throws std::runtime_error when the cell does not answer within connect_timeout.
