@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "workcell/planning/minimum_time.hpp"
@@ -106,6 +107,26 @@ void BM_SolveLinearised(benchmark::State& state) {
   thesis_counters(state);
 }
 BENCHMARK(BM_SolveLinearised)->DenseRange(1, 4);
+
+// E(φ | k), as the path model evaluates it, in Carlson's form (planning::legendre_e) and by the
+// peer in the same process, libstdc++'s std::ellint_2.
+template <class E>
+void elliptic_e(benchmark::State& state, E e) {
+  double k = 0.3, phi = 0.2;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(e(k, phi));
+    k = k > 0.95 ? 0.3 : k + 1e-3;  // across the range the path uses
+    phi = phi > 1.5 ? 0.2 : phi + 1e-3;
+  }
+}
+void BM_LegendreE_Ours(benchmark::State& state) {
+  elliptic_e(state, [](double k, double phi) { return legendre_e(k, phi); });
+}
+BENCHMARK(BM_LegendreE_Ours);
+void BM_LegendreE_StdEllint2(benchmark::State& state) {
+  elliptic_e(state, [](double k, double phi) { return std::ellint_2(k, phi); });
+}
+BENCHMARK(BM_LegendreE_StdEllint2);
 
 }  // namespace
 

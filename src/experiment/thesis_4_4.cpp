@@ -518,7 +518,7 @@ report::Figure figure_4_9() {
     for (double d : theta) s.y.push_back(e(std::sin(d * units::deg)));
     return s;
   };
-  f.series.push_back(series("E (std::ellint_2)", [](double a) { return planning::thesis_elliptic_e(a, half_pi); }));
+  f.series.push_back(series("E (exact)", [](double a) { return planning::thesis_elliptic_e(a, half_pi); }));
   for (int n = 1; n <= 4; ++n) {
     const planning::LinearisedEllipticE e(n);
     f.series.push_back(

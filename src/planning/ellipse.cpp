@@ -10,11 +10,70 @@ namespace workcell::planning {
 namespace {
 constexpr double kHalfPi = std::numbers::pi / 2;
 constexpr double kDeg = std::numbers::pi / 180;
+// Duplication stops when the arguments agree to within (3r)^(1/6)·|A| for R_F and (r/4)^(1/6)·|A|
+// for R_D, r = 2⁻⁵³: the truncated series is then exact to r (Carlson 1995, eqs. 2.2 and 2.8).
+constexpr double kRfScale = 380.0;  // (3·2⁻⁵³)^(−1/6) = 379.8, rounded up
+constexpr double kRdScale = 575.0;  // (2⁻⁵³/4)^(−1/6) = 574.7, rounded up
 }  // namespace
+
+double carlson_rf(double x, double y, double z) {
+  const double a0 = (x + y + z) / 3;
+  double a = a0, scale = 1.0;  // scale = 4⁻ⁿ
+  const double q = kRfScale * std::max({std::abs(a0 - x), std::abs(a0 - y), std::abs(a0 - z)});
+  const double x0 = x, y0 = y;
+  while (q * scale >= std::abs(a)) {
+    const double sx = std::sqrt(x), sy = std::sqrt(y), sz = std::sqrt(z);
+    const double lambda = sx * sy + sx * sz + sy * sz;
+    x = (x + lambda) / 4;
+    y = (y + lambda) / 4;
+    z = (z + lambda) / 4;
+    a = (a + lambda) / 4;
+    scale /= 4;
+  }
+  const double X = (a0 - x0) * scale / a, Y = (a0 - y0) * scale / a, Z = -(X + Y);
+  const double e2 = X * Y - Z * Z, e3 = X * Y * Z;
+  return (1 - e2 / 10 + e3 / 14 + e2 * e2 / 24 - 3 * e2 * e3 / 44) / std::sqrt(a);
+}
+
+double carlson_rd(double x, double y, double z) {
+  const double a0 = (x + y + 3 * z) / 5;
+  double a = a0, scale = 1.0, sum = 0.0;
+  const double q = kRdScale * std::max({std::abs(a0 - x), std::abs(a0 - y), std::abs(a0 - z)});
+  const double x0 = x, y0 = y;
+  while (q * scale >= std::abs(a)) {
+    const double sx = std::sqrt(x), sy = std::sqrt(y), sz = std::sqrt(z);
+    const double lambda = sx * sy + sx * sz + sy * sz;
+    sum += scale / (sz * (z + lambda));
+    x = (x + lambda) / 4;
+    y = (y + lambda) / 4;
+    z = (z + lambda) / 4;
+    a = (a + lambda) / 4;
+    scale /= 4;
+  }
+  const double X = (a0 - x0) * scale / a, Y = (a0 - y0) * scale / a, Z = -(X + Y) / 3;
+  const double xy = X * Y, z2 = Z * Z;
+  const double e2 = xy - 6 * z2, e3 = (3 * xy - 8 * z2) * Z, e4 = 3 * (xy - z2) * z2, e5 = xy * z2 * Z;
+  const double series = 1 - 3 * e2 / 14 + e3 / 6 + 9 * e2 * e2 / 88 - 3 * e4 / 22 - 9 * e2 * e3 / 52 + 3 * e5 / 26;
+  return scale * series / (a * std::sqrt(a)) + 3 * sum;
+}
+
+double legendre_e(double k, double phi) {
+  const double s = std::sin(phi), c = std::cos(phi), k2 = k * k;
+  // k = 1: E = sin φ; both R_F and R_D diverge at φ = π/2 there, their difference does not.
+  if (k2 >= 1.0) return s;
+  const double y = 1 - k2 * s * s;
+  return s * carlson_rf(c * c, y, 1.0) - k2 * s * s * s / 3 * carlson_rd(c * c, y, 1.0);
+}
+
+double legendre_e(double k) {
+  const double k2 = k * k;
+  if (k2 >= 1.0) return 1.0;
+  return carlson_rf(0.0, 1 - k2, 1.0) - k2 / 3 * carlson_rd(0.0, 1 - k2, 1.0);
+}
 
 double thesis_elliptic_e(double alpha, double phi) {
   alpha = std::clamp(alpha, 0.0, 1.0);
-  return std::comp_ellint_2(alpha) - std::ellint_2(alpha, kHalfPi - phi);
+  return legendre_e(alpha) - legendre_e(alpha, kHalfPi - phi);
 }
 
 double ellipse_arc(double a, double b, double beta) {
@@ -23,7 +82,7 @@ double ellipse_arc(double a, double b, double beta) {
     return a * thesis_elliptic_e(std::sqrt(std::max(0.0, 1.0 - (b * b) / (a * a))), beta);
   }
   // Vertical major axis: ∫₀^β √(b² − (b² − a²) sin² t) dt = b·E(β | k').
-  return b * std::ellint_2(std::sqrt(1.0 - (a * a) / (b * b)), beta);
+  return b * legendre_e(std::sqrt(1.0 - (a * a) / (b * b)), beta);
 }
 
 double ellipse_angle_for_arc(double a, double b, double s) {

@@ -7,11 +7,22 @@
 // (the vertex on the horizontal axis). The arc from B′ to the point at angle β is
 //   S(β) = ∫₀^β √(a² sin² t + b² cos² t) dt = a·E(α, β), α² = 1 − b²/a²   (E.1 with its square root)
 // where E(α, φ) = ∫₀^φ √(1 − α² cos² t) dt is the thesis's form; in Legendre's form it is
-// E(α) − E(π/2 − φ | α), which is how it is computed (std::comp_ellint_2, std::ellint_2).
+// E(α) − E(π/2 − φ | α), which is how it is computed: from Carlson's symmetric integrals, in
+// double precision: within a few units in the last place, as std::ellint_2 (which is off by up to
+// about 17 here and there), in four fifths of its time (bench_path, BM_LegendreE_*).
 #include <cmath>
 #include <vector>
 
 namespace workcell::planning {
+
+// Carlson's symmetric elliptic integrals R_F(x, y, z) and R_D(x, y, z) (DLMF 19.16.1, 19.16.5),
+// x, y, z ≥ 0 with at most one of them zero (R_D: z > 0), by duplication (Carlson 1995, DLMF 19.36.1).
+double carlson_rf(double x, double y, double z);
+double carlson_rd(double x, double y, double z);
+// Legendre's incomplete integral of the second kind E(φ | k) = ∫₀^φ √(1 − k² sin² t) dt, 0 ≤ φ ≤ π/2,
+// 0 ≤ k ≤ 1, and the complete one E(k) = E(π/2 | k).
+double legendre_e(double k, double phi);
+double legendre_e(double k);
 
 // The thesis's E(α, φ), 0 ≤ α ≤ 1, 0 ≤ φ ≤ π/2.
 double thesis_elliptic_e(double alpha, double phi);

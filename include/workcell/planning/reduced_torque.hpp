@@ -16,7 +16,7 @@
 namespace workcell::planning {
 
 enum class EllipseSolver {
-  exact,       // E from std::ellint_2 and a safeguarded root search on (4.29) as it stands
+  exact,       // E in Carlson's form (legendre_e) and a safeguarded root search on (4.29) as it stands
   linearised,  // the thesis's: E linearised on n_s segments, the quadratic (4.37), least residual of (4.32)
 };
 
