@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "workcell/remote/emulator.hpp"
 #include "workcell/sim/scenario.hpp"
 
@@ -57,7 +58,7 @@ void register_cell_command(CLI::App& app) {
   auto opts = std::make_shared<ServeOptions>();
   auto* cmd = cell->add_subcommand("serve", "Serve the cell to one controller (docs/protocol.md) until it says bye");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--set", opts->overrides, "Override a scenario key")->take_all();
+  add_overrides_option(cmd, opts->overrides);
   cmd->add_option("--listen", opts->listen, "127.0.0.1:PORT to listen on (0: any free port; loopback only)");
   cmd->add_option("--command-timeout-periods", opts->command_timeout_periods,
                   "Periods without a valid command before the robot holds and reports a fault")

@@ -11,6 +11,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"workcell: simulate, control and design a vision-guided robot cell that tracks a conveyor"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "workcell " WORKCELL_VERSION);
   // Runs while parsing, before the sub-command's own callback loads any robot or part.
   const auto use_data_dir = [](const std::string& dir) { workcell::config::set_data_directory_option(dir); };
   app.add_option_function<std::string>("--data-dir", use_data_dir,

@@ -12,6 +12,7 @@
 
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 #include "run_outputs.hpp"
 #include "workcell/placement/placement.hpp"
 #include "workcell/remote/feedback_host.hpp"
@@ -243,7 +244,7 @@ void register_run_command(CLI::App& app) {
       "run", "Run the controller in real time: against a cell emulator (--cell), or by default against the simulated "
              "cell stepped in real time in this process");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--set", opts->overrides, "Override a scenario key")->take_all();
+  add_overrides_option(cmd, opts->overrides);
   cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
   cmd->add_option("--placement", opts->placement,
                   "Placement file (TOML): the processes and threads the tasks run on (docs/runtime.md); default: "

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "run_outputs.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
@@ -30,7 +31,7 @@ void register_simulate_command(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("simulate", "Simulate one operating cycle of a cell and write trace, summary and report");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
-  cmd->add_option("--set", opts->overrides, "Override a scenario key, e.g. --set conveyor.speed_mm_s=150")->take_all();
+  add_overrides_option(cmd, opts->overrides);
   cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
   cmd->callback([opts] { run_simulate(*opts); });

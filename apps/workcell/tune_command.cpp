@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/tuning/tuning.hpp"
 
@@ -70,7 +71,7 @@ void register_tune_command(CLI::App& app) {
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML) with a PUMA arm")->required();
   cmd->add_option("--method", opts->method, "zn-cycle (Ziegler-Nichols continuous cycling) or trial-error")
       ->check(CLI::IsMember({"zn-cycle", "trial-error"}));
-  cmd->add_option("--set", opts->overrides, "Override a scenario key")->take_all();
+  add_overrides_option(cmd, opts->overrides);
   cmd->add_flag("--json", opts->json, "Print the result as JSON");
   cmd->callback([opts] { run_tune(*opts); });
 }
