@@ -42,6 +42,8 @@ TEST(Elliptic, LegendreEIsCorrectToAFewUnitsInTheLastPlace) {
       {0.99, 1.5707963267948966, 1.0284758090288040265},
       {0.999, 1.1, 0.89174319182020939755},
       {0.2, 1.5707963267948966, 1.5549685462425292204},
+      {0.55, 1.43116998663535, 1.3274690243584677687},     // std::ellint_2: 34 ulps off
+      {0.99, 1.2217304763960306, 0.94749840952688778616},  // std::ellint_2: 2,300 ulps off
   };
   for (const auto& c : incomplete) EXPECT_NEAR(legendre_e(c.k, c.phi), c.e, 8 * kEps * c.e) << c.k << " " << c.phi;
   const std::pair<double, double> complete[] = {{0.0, 1.5707963267948966192},
@@ -57,16 +59,16 @@ TEST(Elliptic, LegendreEIsCorrectToAFewUnitsInTheLastPlace) {
 }
 
 TEST(Elliptic, LegendreEAgreesWithTheStandardLibraryOverTheQuarter) {
-  // libstdc++'s std::ellint_2 is itself off by up to about 17 units in the last place (at k = 0.47,
-  // φ = 1.4486 it gives …27767 for …278197, where this gives …27816): agreement to 32 is what
-  // can be asked.
+  // libstdc++'s std::ellint_2 is itself off by up to 3e-13 relative below k = 1 (2,300 units in the
+  // last place at k = 0.99, φ = 70°, against 7 here over the same grid, by 30-digit references),
+  // and by 5e-13 at k = 1: agreement to 1e-12 is what can be asked of it.
   for (int i = 0; i <= 100; ++i) {
     const double k = i / 100.0;
     for (int j = 0; j <= 90; ++j) {
       const double phi = kHalfPi * j / 90.0, theirs = std::ellint_2(k, phi);
-      ASSERT_NEAR(legendre_e(k, phi), theirs, 32 * kEps * std::max(theirs, 1e-300)) << "k " << k << " φ " << phi;
+      ASSERT_NEAR(legendre_e(k, phi), theirs, 1e-12 * theirs) << "k " << k << " φ " << phi;
     }
-    EXPECT_NEAR(legendre_e(k), std::comp_ellint_2(k), 32 * kEps) << k;
+    EXPECT_NEAR(legendre_e(k), std::comp_ellint_2(k), 1e-12) << k;
   }
 }
 
