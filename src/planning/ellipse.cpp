@@ -76,32 +76,44 @@ double thesis_elliptic_e(double alpha, double phi) {
   return legendre_e(alpha) - legendre_e(alpha, kHalfPi - phi);
 }
 
-double ellipse_arc(double a, double b, double beta) {
+EllipseArc::EllipseArc(double a, double b) : a_(a), b_(b) {
   if (a >= b) {
-    if (a == 0.0) return 0.0;
-    return a * thesis_elliptic_e(std::sqrt(std::max(0.0, 1.0 - (b * b) / (a * a))), beta);
+    if (a == 0.0) return;
+    k_ = std::clamp(std::sqrt(std::max(0.0, 1.0 - (b * b) / (a * a))), 0.0, 1.0);
+    complete_ = legendre_e(k_);
+  } else {
+    k_ = std::sqrt(1.0 - (a * a) / (b * b));
   }
-  // Vertical major axis: ∫₀^β √(b² − (b² − a²) sin² t) dt = b·E(β | k').
-  return b * legendre_e(std::sqrt(1.0 - (a * a) / (b * b)), beta);
 }
 
-double ellipse_angle_for_arc(double a, double b, double s) {
-  const double total = ellipse_arc(a, b, kHalfPi);
+double EllipseArc::at(double beta) const {
+  // a ≥ b: a·E(α, β) in the thesis's form (thesis_elliptic_e).
+  if (a_ >= b_) return a_ == 0.0 ? 0.0 : a_ * (complete_ - legendre_e(k_, kHalfPi - beta));
+  // Vertical major axis: ∫₀^β √(b² − (b² − a²) sin² t) dt = b·E(β | k').
+  return b_ * legendre_e(k_, beta);
+}
+
+double EllipseArc::angle_for(double s) const {
+  const double total = this->total();
   if (s <= 0.0) return 0.0;
   if (s >= total) return kHalfPi;
   // S is increasing and convex-concave at worst; Newton with a bisection safeguard.
   double lo = 0.0, hi = kHalfPi, beta = kHalfPi * s / total;
   for (int i = 0; i < 60; ++i) {
-    const double f = ellipse_arc(a, b, beta) - s;
+    const double f = at(beta) - s;
     if (std::abs(f) <= 1e-15 * std::max(total, 1e-12)) break;
     (f > 0 ? hi : lo) = beta;
-    const double rate = ellipse_arc_rate(a, b, beta);
+    const double rate = ellipse_arc_rate(a_, b_, beta);
     double next = rate > 0 ? beta - f / rate : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     beta = next;
   }
   return beta;
 }
+
+double ellipse_arc(double a, double b, double beta) { return EllipseArc(a, b).at(beta); }
+
+double ellipse_angle_for_arc(double a, double b, double s) { return EllipseArc(a, b).angle_for(s); }
 
 LinearisedEllipticE::LinearisedEllipticE(int segments) {
   if (segments < 1) throw std::invalid_argument("the linearised elliptic integral needs at least one segment");

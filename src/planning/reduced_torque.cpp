@@ -150,7 +150,8 @@ PathStep ReducedTorqueModel::intercept(const PathInput& in) {
   const double samples = std::max(1.0, std::ceil(t_meet / timing.sample_period - 1e-9));
   const double x_vo = p.belt_speed > 0.0 ? p.c1 + p.belt_speed * samples * timing.sample_period : *sol.x_vo;
   const double a = horizontal_axis(p, x_vo), b = std::abs(p.z_mo);
-  const double arc = ellipse_arc(a, b, beta_);
+  const EllipseArc ellipse(a, b);
+  const double arc = ellipse.at(beta_);
   const double step = std::min(step_max, arc / samples);
   out.predicted_intercept_time = samples * timing.sample_period;
 
@@ -170,7 +171,7 @@ PathStep ReducedTorqueModel::intercept(const PathInput& in) {
     return out;
   }
   // Advance exactly `step` along the arc (the exact form of 4.50's Δβ).
-  beta_ = ellipse_angle_for_arc(a, b, arc - step);
+  beta_ = ellipse.angle_for(arc - step);
   out.increment = point(beta_) - in.command;
   return out;
 }

@@ -8,8 +8,8 @@
 //   S(β) = ∫₀^β √(a² sin² t + b² cos² t) dt = a·E(α, β), α² = 1 − b²/a²   (E.1 with its square root)
 // where E(α, φ) = ∫₀^φ √(1 − α² cos² t) dt is the thesis's form; in Legendre's form it is
 // E(α) − E(π/2 − φ | α), which is how it is computed: from Carlson's symmetric integrals, in
-// double precision: within a few units in the last place, as std::ellint_2 (which is off by up to
-// about 17 here and there), in four fifths of its time (bench_path, BM_LegendreE_*).
+// double precision: within 7 units in the last place (std::ellint_2 is off by up to 2,300, 3e-13
+// relative, near k = 1), in four fifths of its time (bench_path, BM_LegendreE_*).
 #include <cmath>
 #include <vector>
 
@@ -26,12 +26,27 @@ double legendre_e(double k);
 
 // The thesis's E(α, φ), 0 ≤ α ≤ 1, 0 ≤ φ ≤ π/2.
 double thesis_elliptic_e(double alpha, double phi);
-// S(β) for any semi-axes a, b ≥ 0 (a < b included: then the ellipse's major axis is vertical).
+// S(β) of one quarter ellipse, semi-axes a, b ≥ 0 (a < b included: then its major axis is
+// vertical), with the complete integral computed once for all the arcs asked of it.
+class EllipseArc {
+ public:
+  EllipseArc(double a, double b);
+  double at(double beta) const;                  // S(β)
+  double total() const { return at(kQuarter); }  // S(π/2)
+  // The angle β at which S(β) = s (0 ≤ s ≤ S(π/2)); Newton from a bracketing guess.
+  double angle_for(double s) const;
+
+ private:
+  static constexpr double kQuarter = 1.57079632679489661923;  // π/2
+  double a_, b_;
+  double k_ = 0.0;         // the modulus of the integral on the major axis
+  double complete_ = 0.0;  // E(k), for a ≥ b
+};
+// The same for one arc: S(β), and the β where S(β) = s.
 double ellipse_arc(double a, double b, double beta);
+double ellipse_angle_for_arc(double a, double b, double s);
 // dS/dβ.
 inline double ellipse_arc_rate(double a, double b, double beta);
-// The angle β at which S(β) = s (0 ≤ s ≤ S(π/2)); Newton from a bracketing guess.
-double ellipse_angle_for_arc(double a, double b, double s);
 
 // E(α, φ) ≈ m_i(φ)·α + c_i(φ) on segments of α (4.31), each a least-squares line. Segment
 // boundaries are given, as in Table 4.1, as modular angles θ (α = sin θ); the fit's variable is α
