@@ -20,6 +20,8 @@ using units::ms;
 
 namespace {
 
+constexpr double kMaxRunTime = 3600;  // s: simulation.max_time_s, and the times of the belt's profile
+
 void read_conveyor(config::Table t, Scenario& s) {
   auto& c = s.plant.conveyor;
   c.nominal_speed = t.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
@@ -29,22 +31,23 @@ void read_conveyor(config::Table t, Scenario& s) {
     auto steps = t.tables("steps");
     if (steps.empty()) t.fail("steps", "profile \"steps\" needs at least one {time_s, speed_mm_s} entry");
     for (auto& st : steps) {
-      const double time = st.number("time_s", Range::at_least(0), "s");
+      const double time = st.number("time_s", Range::between(0, kMaxRunTime), "s");
       const double speed = st.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
       if (!c.steps.empty() && time <= c.steps.back().time) st.fail("time_s", "steps must be in increasing time order");
       c.steps.push_back({time, speed});
     }
   } else if (profile == "stop-restart") {
     c.profile = cell::ConveyorConfig::Profile::stop_restart;
-    c.stop_time = t.number("stop_time_s", Range::at_least(0), "s");
-    c.restart_time = t.number("restart_time_s", Range::at_least(0), "s");
+    c.stop_time = t.number("stop_time_s", Range::between(0, kMaxRunTime), "s");
+    c.restart_time = t.number("restart_time_s", Range::between(0, kMaxRunTime), "s");
     if (c.restart_time <= c.stop_time) t.fail("restart_time_s", "must be later than stop_time_s");
   }
-  c.ripple_amplitude = t.number_or("ripple_amplitude_mm_s", 0, Range::at_least(0), "mm/s") * mm;
-  c.ripple_period = t.number_or("ripple_period_s", 1.0, Range::above(0), "s");
+  c.ripple_amplitude = t.number_or("ripple_amplitude_mm_s", 0, Range::between(0, 2000), "mm/s") * mm;
+  c.ripple_period = t.number_or("ripple_period_s", 1.0, Range::between(0.01, 1000), "s");
   c.regulation_error = t.number_or("regulation_error_pct", 0, Range::between(0, 20), "%") / 100.0;
-  c.regulation_time_constant = t.number_or("regulation_time_constant_s", 0.5, Range::above(0), "s");
-  if (auto a = t.optional_number("max_acceleration_mm_s2", Range::above(0), "mm/s²")) c.max_acceleration = *a * mm;
+  c.regulation_time_constant = t.number_or("regulation_time_constant_s", 0.5, Range::between(0.01, 1000), "s");
+  if (auto a = t.optional_number("max_acceleration_mm_s2", Range::between(1, 1e6), "mm/s²"))
+    c.max_acceleration = *a * mm;
   c.seed = static_cast<std::uint64_t>(t.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   c.centreline_y = t.number_or("centreline_y_mm", 0, Range::between(-5000, 5000), "mm") * mm;
   c.surface_z = t.number_or("surface_z_mm", 0, Range::between(-5000, 5000), "mm") * mm;
@@ -54,8 +57,8 @@ void read_camera(config::Table& root, Scenario& s) {
   auto cam = root.table("camera");
   auto& camera = s.plant.camera;
   camera.station_x = cam.number("station_x_mm", Range::between(-10000, 10000), "mm") * mm;
-  camera.frame_length = cam.number_or("frame_length_mm", 46, Range::above(0), "mm") * mm;
-  camera.transfer_overhead = cam.number_or("transfer_overhead_ms", 14, Range::at_least(0), "ms") * ms;
+  camera.frame_length = cam.number_or("frame_length_mm", 46, Range::between(1, 1000), "mm") * mm;
+  camera.transfer_overhead = cam.number_or("transfer_overhead_ms", 14, Range::between(0, 1000), "ms") * ms;
   // The controller's vision task knows its camera as it is.
   s.controller.vision = {camera.frame_length, camera.transfer_overhead};
   if (auto det = root.optional_table("detector"))
@@ -75,8 +78,8 @@ void read_camera(config::Table& root, Scenario& s) {
       }
     }
     auto& vis = p.vision;
-    vis.processing_per_frame = v->number_or("processing_ms_per_frame", 29.3, Range::at_least(0), "ms") * ms;
-    vis.matching_time = v->number_or("matching_ms", 15, Range::at_least(0), "ms") * ms;
+    vis.processing_per_frame = v->number_or("processing_ms_per_frame", 29.3, Range::between(0, 10000), "ms") * ms;
+    vis.matching_time = v->number_or("matching_ms", 15, Range::between(0, 10000), "ms") * ms;
     vis.position_noise = v->number_or("position_noise_mm", 0, Range::between(0, 100), "mm") * mm;
     vis.orientation_noise = v->number_or("orientation_noise_deg", 0, Range::between(0, 180), "deg") * deg;
     vis.seed = static_cast<std::uint64_t>(v->integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
@@ -89,8 +92,8 @@ void read_workpiece(config::Table w, Scenario& s) {
   p.lateral = w.number("lateral_mm", Range::between(-1000, 1000), "mm") * mm;
   p.height = w.number("height_mm", Range::between(-1000, 1000), "mm") * mm;
   p.theta = w.number_or("theta_deg", 0, Range::between(-360, 360), "deg") * deg;
-  p.length = w.number_or("length_mm", 100, Range::above(0), "mm") * mm;
-  p.width = w.number_or("width_mm", 50, Range::above(0), "mm") * mm;
+  p.length = w.number_or("length_mm", 100, Range::between(1, 1000), "mm") * mm;
+  p.width = w.number_or("width_mm", 50, Range::between(1, 1000), "mm") * mm;
   p.leading_extent = 0.5 * p.length;
   if (s.plant.vision_source == VisionSource::camera) {
     // The camera sees the library part: its outline, not length_mm, sets the frames and the detector.
@@ -108,9 +111,11 @@ void read_workpiece(config::Table w, Scenario& s) {
     }
   }
   const double detector_x = s.plant.camera.station_x + s.plant.camera.detector_offset;
-  p.start_x =
-      w.number_or("start_x_mm", (detector_x - p.leading_extent - 0.1) / mm, Range::between(-10000, 10000), "mm") * mm;
-  if (p.start_x + p.leading_extent >= detector_x)
+  // The default is not range-checked: it is made of keys that are, and a key not in the file
+  // cannot be blamed.
+  p.start_x = detector_x - p.leading_extent - 100 * mm;
+  if (w.has("start_x_mm")) p.start_x = w.number("start_x_mm", Range::between(-10000, 10000), "mm") * mm;
+  if (std::isfinite(p.start_x) && p.start_x + p.leading_extent >= detector_x)
     w.fail("start_x_mm", fmt::format("the part must start upstream of the detector at x = {:.1f} mm "
                                      "(its leading edge is at {:.1f} mm)",
                                      detector_x / mm, (p.start_x + p.leading_extent) / mm));
@@ -186,7 +191,7 @@ void read_timing(config::Table& root, Scenario& s) {
     m.preparatory_delay =
         t->number_or("preparatory_delay_ms", c.preparatory_delay / ms, Range::between(0, 10000), "ms") * ms;
     m.quantum = t->number_or("alter_quantum_mm", 0.01, Range::between(1e-9, 10).with_lo_open(), "mm") * mm;
-    m.max_speed = t->number_or("max_speed_mm_s", 1000, Range::between(0, 1e5).with_lo_open(), "mm/s") * mm;
+    m.max_speed = t->number_or("max_speed_mm_s", 1000, Range::between(1, 10000), "mm/s") * mm;
     m.scale_error = t->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
     s.simulation.fine_step = t->number_or("fine_step_ms", 1.0, Range::between(0.01, 28.8), "ms") * ms;
   } else {
@@ -282,7 +287,7 @@ Scenario read(config::Document& doc) {
   s.description = root.string_or("description", "");
   read_conveyor(root.table("conveyor"), s);
   if (auto e = root.optional_table("belt_encoder")) {
-    s.plant.encoder_resolution = e->number_or("resolution_mm", 0.1, Range::between(0, 100).with_lo_open(), "mm") * mm;
+    s.plant.encoder_resolution = e->number_or("resolution_mm", 0.1, Range::between(1e-4, 10), "mm") * mm;
     s.plant.encoder_scale_error = e->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
   }
   read_camera(root, s);
@@ -305,7 +310,7 @@ Scenario read(config::Document& doc) {
     }
   }
   if (auto sim = root.optional_table("simulation"))
-    s.simulation.max_time = sim->number_or("max_time_s", 60, Range::between(0, 3600).with_lo_open(), "s");
+    s.simulation.max_time = sim->number_or("max_time_s", 60, Range::between(0, kMaxRunTime).with_lo_open(), "s");
   if (auto out = root.optional_table("output")) {
     s.output.directory = out->string_or("directory", s.output.directory);
     s.output.html_report = out->boolean_or("html_report", true);
@@ -318,10 +323,77 @@ Scenario read(config::Document& doc) {
     if (auto t = root.optional_table(section); t && dot != std::string::npos)
       t->fail(issue.key.substr(dot + 1), issue.message);
     else
-      root.fail(section, issue.message);
+      root.fail(issue.key, issue.message);  // a default: the key has no line, but it is named
   }
   doc.finish();
   return s;
+}
+
+// The rules between keys that make a cell physically possible (docs/scenario.md, "Physical
+// consistency"); each problem is keyed by the key to change, its message names the others.
+std::vector<config::Issue> physical_issues(const Scenario& s) {
+  std::vector<config::Issue> issues;
+  auto fail = [&](std::string key, std::string message) {
+    issues.push_back({{}, 0, std::move(key), std::move(message)});
+  };
+  const auto& p = s.plant;
+  const auto& c = p.conveyor;
+  // The speeds the belt runs at: the nominal one and every step's; a stopped belt does not ripple.
+  std::vector<double> running;
+  if (c.nominal_speed > 0) running.push_back(c.nominal_speed);
+  if (c.profile == cell::ConveyorConfig::Profile::steps)
+    for (const auto& st : c.steps)
+      if (st.speed > 0) running.push_back(st.speed);
+  double fastest = 0;  // m/s: the profile's top speed with the ripple and three sigmas of regulation
+  if (!running.empty()) {
+    const double slowest = *std::ranges::min_element(running);
+    if (c.ripple_amplitude >= slowest)
+      fail("conveyor.ripple_amplitude_mm_s",
+           fmt::format("must be less than the belt's slowest running speed, {:g} mm/s: the belt cannot run backwards",
+                       slowest / mm));
+    fastest = *std::ranges::max_element(running) * (1 + 3 * c.regulation_error) + c.ripple_amplitude;
+  }
+
+  const auto& camera = p.camera;
+  if (std::isfinite(p.encoder_resolution) && camera.frame_length < 10 * p.encoder_resolution)
+    fail("belt_encoder.resolution_mm",
+         fmt::format("must be at most a tenth of camera.frame_length_mm ({:g} mm): the frames are triggered by counts",
+                     camera.frame_length / mm));
+  // Thesis 2.1.1.2: t_if = l_f / v_c − t_it ≥ 0, or a frame is triggered before the last one is in.
+  if (fastest > 0 && camera.frame_length / fastest < camera.transfer_overhead)
+    fail("camera.frame_length_mm",
+         fmt::format("the belt, at up to {:.1f} mm/s, runs {:g} mm in {:.2f} ms, less than the "
+                     "camera.transfer_overhead_ms = {:g} ms a frame takes: the next frame would be triggered before "
+                     "the last one is in",
+                     fastest / mm, camera.frame_length / mm, camera.frame_length / fastest / ms,
+                     camera.transfer_overhead / ms));
+
+  const auto& w = p.workpiece;
+  if (p.vision_source == VisionSource::ground_truth) {
+    // The part must lie inside the camera's window across the belt (the thesis's camera: 265 mm).
+    const auto window = p.station ? p.station->camera : vision::CameraConfig{};
+    const double axis = window.axis_lateral_mm * mm, half = 0.5 * window.window_across_mm * mm;
+    if (std::abs(w.lateral - axis) + 0.5 * w.width > half)
+      fail("workpiece.width_mm",
+           fmt::format("the part, {:g} mm wide at lateral_mm = {:g}, does not fit the camera window across the belt "
+                       "({:g} to {:g} mm from the centreline)",
+                       w.width / mm, w.lateral / mm, (axis - half) / mm, (axis + half) / mm));
+  }
+
+  // The robot's port refuses increments faster than its limit: the interception, the return and
+  // the synchronisation with the belt must stay under it.
+  const auto& m = p.motion_controller;
+  const double limit = m.max_speed;
+  const auto over = [&](double speed, std::string_view what) {
+    if (speed > limit)
+      fail("motion_controller.max_speed_mm_s",
+           fmt::format("must be at least {} ({:g} mm/s): the robot's port would refuse the robot's own path, got {:g}",
+                       what, speed / mm, limit / mm));
+  };
+  over(s.controller.path.settings.robot_speed, "path.robot_speed_mm_s");
+  over(s.controller.cycle.return_move.speed, "robot.return_speed_mm_s");
+  over(fastest, "the belt's fastest speed");
+  return issues;
 }
 
 }  // namespace
@@ -351,6 +423,7 @@ std::vector<config::Issue> validate(const Scenario& s) {
     fail("motion_controller.fine_step_ms", "must be a finite number > 0");
   if (!(s.simulation.max_time > 0.0) || !std::isfinite(s.simulation.max_time))
     fail("simulation.max_time_s", "must be a finite number > 0");
+  for (auto& issue : physical_issues(s)) issues.push_back(std::move(issue));
   return issues;
 }
 

@@ -13,6 +13,7 @@
 
 using namespace workcell::sim;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -114,6 +115,93 @@ TEST(Scenario, OverridesUseTheScenarioKeys) {
   } catch (const workcell::config::Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("--set conveyor.speed_mm_s: expected a number"));
   }
+}
+
+// Issue 15: values a real cell cannot have are refused at their key's line, with the range or
+// the rule they break.
+TEST(ScenarioPhysics, PortSlowerThanThePathIsRefused) {
+  EXPECT_THAT(error_after("max_speed_mm_s = 1000.0", "max_speed_mm_s = 50"),
+              HasSubstr(at("max_speed_mm_s = 1000.0") +
+                        "motion_controller.max_speed_mm_s: must be at least path.robot_speed_mm_s (200 mm/s)"));
+  EXPECT_THAT(error_after("robot_speed_mm_s = 200.0", "robot_speed_mm_s = 5000"),
+              HasSubstr(at("max_speed_mm_s = 1000.0") +
+                        "motion_controller.max_speed_mm_s: must be at least path.robot_speed_mm_s (5000 mm/s)"));
+  EXPECT_THAT(error_after("return_speed_mm_s = 200.0", "return_speed_mm_s = 2000"),
+              HasSubstr("motion_controller.max_speed_mm_s: must be at least robot.return_speed_mm_s (2000 mm/s)"));
+  EXPECT_THAT(error_after("max_speed_mm_s = 1000.0", "max_speed_mm_s = 1e-300"),
+              HasSubstr(at("max_speed_mm_s = 1000.0") +
+                        "motion_controller.max_speed_mm_s: expected a number [1, 10000] mm/s, got 1e-300"));
+  EXPECT_EQ(error_after("max_speed_mm_s = 1000.0", "max_speed_mm_s = 200"), "");  // the limit itself is allowed
+}
+
+TEST(ScenarioPhysics, PortLimitLeftAtItsDefaultIsNamed) {
+  // Without the key, the default 1000 mm/s is blamed at its table's line.
+  std::string text = std::regex_replace(thesis_text(), std::regex("max_speed_mm_s = 1000.0\n"), "");
+  text = std::regex_replace(text, std::regex("robot_speed_mm_s = 200.0"), "robot_speed_mm_s = 4000");
+  try {
+    parse_scenario(text, "edited.toml");
+    FAIL() << "accepted V_r = 4000 mm/s over a 1000 mm/s port";
+  } catch (const workcell::config::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(at("[motion_controller]") +
+                                    "motion_controller.max_speed_mm_s: must be at least path.robot_speed_mm_s "
+                                    "(4000 mm/s): the robot's port would refuse the robot's own path, got 1000"));
+  }
+}
+
+TEST(ScenarioPhysics, EncoderResolutionInRangeAndFinerThanAFrame) {
+  EXPECT_THAT(error_after("resolution_mm = 0.1", "resolution_mm = 1e-20"),
+              HasSubstr(at("resolution_mm = 0.1") +
+                        "belt_encoder.resolution_mm: expected a number [0.0001, 10] mm, got 1e-20"));
+  EXPECT_THAT(error_after("resolution_mm = 0.1", "resolution_mm = 8"),
+              HasSubstr(at("resolution_mm = 0.1") +
+                        "belt_encoder.resolution_mm: must be at most a tenth of camera.frame_length_mm (46 mm)"));
+}
+
+TEST(ScenarioPhysics, RippleCannotReverseTheBelt) {
+  EXPECT_THAT(error_after("speed_mm_s = 100.0", "speed_mm_s = 100.0\nripple_amplitude_mm_s = 1e308"),
+              HasSubstr(at("speed_mm_s = 100.0", 1) +
+                        "conveyor.ripple_amplitude_mm_s: expected a number [0, 2000] mm/s, got 1e+308"));
+  EXPECT_THAT(
+      error_after("speed_mm_s = 100.0", "speed_mm_s = 100.0\nripple_amplitude_mm_s = 100"),
+      HasSubstr(at("speed_mm_s = 100.0", 1) +
+                "conveyor.ripple_amplitude_mm_s: must be less than the belt's slowest running speed, 100 mm/s"));
+  // A stepped profile: its slowest running step counts.
+  EXPECT_THAT(error_after("profile = \"constant\"",
+                          "profile = \"steps\"\nripple_amplitude_mm_s = 30\nsteps = [{time_s = 1, speed_mm_s = 20}]"),
+              HasSubstr("conveyor.ripple_amplitude_mm_s: must be less than the belt's slowest running speed, 20 mm/s"));
+  EXPECT_EQ(error_after("speed_mm_s = 100.0", "speed_mm_s = 100.0\nripple_amplitude_mm_s = 99"), "");
+}
+
+TEST(ScenarioPhysics, FramesMustNotComeFasterThanTheCameraTransfersThem) {
+  EXPECT_THAT(
+      error_after("frame_length_mm = 46.0", "frame_length_mm = 1e-300"),
+      HasSubstr(at("frame_length_mm = 46.0") + "camera.frame_length_mm: expected a number [1, 1000] mm, got 1e-300"));
+  // 1 mm at 100 mm/s (+3 σ of the 1 % regulation) is 9.7 ms, less than t_it = 14 ms.
+  EXPECT_THAT(error_after("frame_length_mm = 46.0", "frame_length_mm = 1.0"),
+              HasSubstr(at("frame_length_mm = 46.0") +
+                        "camera.frame_length_mm: the belt, at up to 103.0 mm/s, runs 1 mm in 9.71 ms, less than the "
+                        "camera.transfer_overhead_ms = 14 ms"));
+  EXPECT_THAT(error_after("transfer_overhead_ms = 14.0", "transfer_overhead_ms = 1e308"),
+              HasSubstr("camera.transfer_overhead_ms: expected a number [0, 1000] ms"));
+}
+
+TEST(ScenarioPhysics, PartMustFitTheWindow) {
+  EXPECT_THAT(error_after("width_mm = 60.0", "width_mm = 1e308"),
+              HasSubstr(at("width_mm = 60.0") + "workpiece.width_mm: expected a number [1, 1000] mm, got 1e+308"));
+  // Y_c = 30 mm: a 220 mm wide part reaches 140 mm, beyond the window's 132.5 mm.
+  EXPECT_THAT(
+      error_after("width_mm = 60.0", "width_mm = 220"),
+      HasSubstr(at("width_mm = 60.0") + "workpiece.width_mm: the part, 220 mm wide at lateral_mm = 30, does not "
+                                        "fit the camera window across the belt (-132.5 to 132.5 mm"));
+  EXPECT_EQ(error_after("width_mm = 60.0", "width_mm = 205"), "");
+}
+
+TEST(ScenarioPhysics, AbsurdLengthIsBlamedOnLengthNotOnTheDefaultStart) {
+  const auto error = error_after("length_mm = 100.0", "length_mm = 1e308");
+  EXPECT_THAT(error,
+              HasSubstr(at("length_mm = 100.0") + "workpiece.length_mm: expected a number [1, 1000] mm, got 1e+308"));
+  EXPECT_THAT(error, Not(HasSubstr("start_x_mm")));
+  EXPECT_EQ(error_after("length_mm = 100.0", "length_mm = 1000"), "");
 }
 
 TEST(Scenario, MissingFile) { EXPECT_THROW(load_scenario("/nonexistent/cell.toml"), workcell::config::Error); }
