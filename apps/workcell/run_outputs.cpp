@@ -4,6 +4,8 @@
 
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "workcell/report/run_report.hpp"
 #include "workcell/sim/output.hpp"
@@ -14,6 +16,14 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
   if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+int run_exit_status(const sim::Summary& summary) {
+  constexpr std::pair<std::string_view, int> kStatuses[] = {
+      {"ok", 0}, {"degraded", 3}, {"failed", 4}, {"refused", 5}, {"aborted", 6}, {"timeout", 7}, {"fault", 8}};
+  for (const auto& [status, code] : kStatuses)
+    if (summary.status == status) return code;
+  return 1;
 }
 
 void write_run_outputs(const std::filesystem::path& dir, const sim::RunResult& run, bool quiet) {

@@ -20,7 +20,10 @@ struct SimulateOptions {
 void run_simulate(const SimulateOptions& o) {
   // Everything is checked before anything runs or is written.
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
-  write_run_outputs(o.out.empty() ? scenario.output.directory : o.out, sim::simulate(scenario), o.quiet);
+  const auto run = sim::simulate(scenario);
+  write_run_outputs(o.out.empty() ? scenario.output.directory : o.out, run, o.quiet);
+  // Anything but a cycle that met its tolerances is said by the exit status too.
+  if (const int status = run_exit_status(run.summary); status != 0) throw CLI::RuntimeError(status);
 }
 
 }  // namespace

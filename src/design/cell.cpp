@@ -205,7 +205,7 @@ void accept_run_settings(config::Table& root) {
   accept("path", {"model", "delays", "lead_mm", "solver", "segments"});
   accept("feedback", {"enabled", "kc", "ti_s", "td_s", "max_output_mm", "max_step_mm", "sample_period_ms", "delay_ms",
                       "model", "tool_mm"});
-  accept("simulation", {"max_time_s"});
+  accept("simulation", {"max_time_s", "interception_tolerance_mm", "sync_tolerance_mm"});
   accept("output", {"directory", "html_report", "settling_time_s"});
 }
 

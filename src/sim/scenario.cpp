@@ -309,8 +309,15 @@ Scenario read(config::Document& doc) {
       robot_table.fail("arm", e.what());
     }
   }
-  if (auto sim = root.optional_table("simulation"))
-    s.simulation.max_time = sim->number_or("max_time_s", 60, Range::between(0, kMaxRunTime).with_lo_open(), "s");
+  if (auto sim = root.optional_table("simulation")) {
+    auto& c = s.simulation;
+    c.max_time = sim->number_or("max_time_s", 60, Range::between(0, kMaxRunTime).with_lo_open(), "s");
+    c.interception_tolerance =
+        sim->number_or("interception_tolerance_mm", c.interception_tolerance / mm, Range::between(0.01, 1000), "mm") *
+        mm;
+    c.sync_tolerance =
+        sim->number_or("sync_tolerance_mm", c.sync_tolerance / mm, Range::between(0.01, 1000), "mm") * mm;
+  }
   if (auto out = root.optional_table("output")) {
     s.output.directory = out->string_or("directory", s.output.directory);
     s.output.html_report = out->boolean_or("html_report", true);

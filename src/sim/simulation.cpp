@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "workcell/control/controller.hpp"
+#include "workcell/geometry/units.hpp"
 #include "workcell/plant/motion_controller.hpp"
 #include "workcell/robot/counter_torques.hpp"
 #include "workcell/sim/executive.hpp"
@@ -14,6 +15,8 @@
 #include "workcell/sim/recorder.hpp"
 
 namespace workcell::sim {
+
+using units::mm;
 
 std::size_t Trace::column(std::string_view name) const {
   const auto it = std::find(columns.begin(), columns.end(), name);
@@ -80,6 +83,33 @@ std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Join
   return out;
 }
 
+// A cycle that ran to its end is "ok" only if it met the part where it planned to, followed it
+// within the tolerance after settling, and sent every command as computed; otherwise what was not.
+void judge_completed_cycle(const Scenario& s, Summary& sum) {
+  const auto& sim = s.simulation;
+  sum.status = "ok";
+  // `failed`: the robot did not meet the part; `degraded`: it did, but did not follow it as asked.
+  const auto problem = [&](std::string_view status, std::string text) {
+    if (sum.status != "failed") sum.status = status;
+    sum.reason += (sum.reason.empty() ? "" : "; ") + text;
+  };
+  if (!sum.interception_miss)
+    problem("failed", "no interception was recorded");
+  else if (*sum.interception_miss > sim.interception_tolerance)
+    problem("failed", fmt::format("at the interception (t = {:.3f} s) the effector was {:.1f} mm from the planned "
+                                  "point, more than simulation.interception_tolerance_mm = {:g} mm",
+                                  sum.interception_time.value_or(0.0), *sum.interception_miss / mm,
+                                  sim.interception_tolerance / mm));
+  if (!sum.sync_error)
+    problem("degraded",
+            fmt::format("no synchronisation sample after the settling time ({:g} s) to check", s.output.settling_time));
+  else if (sum.sync_error->max > sim.sync_tolerance)
+    problem("degraded", fmt::format("the synchronisation error reached {:.2f} mm after settling, more than "
+                                    "simulation.sync_tolerance_mm = {:g} mm",
+                                    sum.sync_error->max / mm, sim.sync_tolerance / mm));
+  if (sum.clipped_samples > 0 && sum.status == "ok") sum.status = "degraded";  // the reason says why, below
+}
+
 std::string reason_text(const control::Reason& r, const PlantDetails& details) {
   if (r.code == control::Reason::Code::vision) return control::describe(r, details.vision_refusal);
   if (r.code == control::Reason::Code::robot_fault) return control::describe(r, details.robot_fault);
@@ -111,6 +141,7 @@ void Recorder::fine_step(double t, const PlantTruth& truth) {
   if (ev.interception_command_time && !interception_time_ && t >= *ev.interception_command_time + tau_a_ - 1e-12) {
     interception_time_ = t;
     sum.interception_point = truth.effector;
+    if (ev.interception_command) sum.interception_miss = (truth.effector - *ev.interception_command).norm();
   }
   if (sync_start_ && !sync_start_point_ && t >= *sync_start_ - 1e-12) sync_start_point_ = truth.effector;
 }
@@ -203,12 +234,17 @@ RunResult Recorder::finish(const PlantDetails& details, const std::optional<robo
     sum.status = "aborted";
     sum.reason = reason_text(*ev.abort_reason, details);
   } else if (cycle.phase() == control::CyclePhase::done) {
-    sum.status = "ok";
+    judge_completed_cycle(s, sum);
   } else {
     sum.status = "timeout";
     sum.reason = fmt::format("the cycle had not ended after max_time_s = {} s (phase: {})", s.simulation.max_time,
                              control::to_string(cycle.phase()));
   }
+  // A clipped command is a path the robot did not follow: always said.
+  if (sum.clipped_samples > 0)
+    sum.reason +=
+        fmt::format("{}{} samples clipped to the port's limit (motion_controller.max_speed_mm_s = {:g})",
+                    sum.reason.empty() ? "" : "; ", sum.clipped_samples, s.plant.motion_controller.max_speed / mm);
   return std::move(result_);
 }
 

@@ -63,13 +63,24 @@ TEST_F(SimulateCli, SameRunSameBytes) {
   EXPECT_EQ(slurp(out_ / "a" / "summary.json"), slurp(out_ / "b" / "summary.json"));
 }
 
-TEST_F(SimulateCli, RefusalIsReportedNotAnError) {
+TEST_F(SimulateCli, RefusalIsReportedWithItsExitStatus) {
   const auto r = run("simulate " + scenario("slow-robot-refused") + " --out " + out_.string());
-  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.status, 5) << r.err;  // docs/formats.md: refused
   EXPECT_THAT(r.out, HasSubstr("refused"));
   const auto summary = nlohmann::json::parse(slurp(out_ / "summary.json"));
   EXPECT_EQ(summary["status"], "refused");
   EXPECT_THAT(summary["reason"].get<std::string>(), HasSubstr("appendix D"));
+}
+
+TEST_F(SimulateCli, DegradedAndFailedRunsExitNonZero) {
+  const auto lagging = run("simulate " + scenario("delays-ignored") + " --out " + out_.string());
+  EXPECT_EQ(lagging.status, 3) << lagging.err;
+  EXPECT_THAT(lagging.out, HasSubstr("delays-ignored: degraded (the synchronisation error reached 14.52 mm"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(out_ / "summary.json"))["status"], "degraded");
+  const auto off_plan = run("simulate " + scenario("thesis-cell-100") +
+                            " --quiet --set motion_controller.scale_error_pct=5 --out " + (out_ / "failed").string());
+  EXPECT_EQ(off_plan.status, 4) << off_plan.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out_ / "failed" / "summary.json"))["status"], "failed");
 }
 
 TEST_F(SimulateCli, BadScenarioStopsBeforeAnythingIsWritten) {

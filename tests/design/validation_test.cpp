@@ -21,8 +21,10 @@ namespace {
 
 // The analytic model knows no arm kinematics: compare it with the Cartesian-point arm, which goes
 // where it is told, so the cells of the grid need not all be reachable by the PUMA.
+// The comparison is of times: the grid's faster belts leave the thesis cell's plant errors (a 2.7 ms
+// delay mismatch, 1 % regulation) over 2 mm of synchronisation error, which is not what is tested.
 sim::Scenario thesis_cell(std::vector<std::string> overrides) {
-  overrides.insert(overrides.begin(), "robot.arm=cartesian-point");
+  overrides.insert(overrides.begin(), {"robot.arm=cartesian-point", "simulation.sync_tolerance_mm=5"});
   return sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml", overrides);
 }
 

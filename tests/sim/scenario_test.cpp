@@ -204,6 +204,18 @@ TEST(ScenarioPhysics, AbsurdLengthIsBlamedOnLengthNotOnTheDefaultStart) {
   EXPECT_EQ(error_after("length_mm = 100.0", "length_mm = 1000"), "");
 }
 
+TEST(ScenarioPhysics, TolerancesAreRead) {
+  const auto s = load_scenario(test_support::scenario_path("thesis-cell-100"),
+                               {"simulation.sync_tolerance_mm=0.5", "simulation.interception_tolerance_mm=3"});
+  EXPECT_DOUBLE_EQ(s.simulation.sync_tolerance, 0.0005);
+  EXPECT_DOUBLE_EQ(s.simulation.interception_tolerance, 0.003);
+  const auto defaults = load_scenario(test_support::scenario_path("thesis-cell-100"));
+  EXPECT_DOUBLE_EQ(defaults.simulation.sync_tolerance, 0.002);
+  EXPECT_DOUBLE_EQ(defaults.simulation.interception_tolerance, 0.005);
+  EXPECT_THROW(load_scenario(test_support::scenario_path("thesis-cell-100"), {"simulation.sync_tolerance_mm=0"}),
+               workcell::config::Error);
+}
+
 TEST(Scenario, MissingFile) { EXPECT_THROW(load_scenario("/nonexistent/cell.toml"), workcell::config::Error); }
 
 }  // namespace

@@ -62,7 +62,10 @@ TEST(Simulation, DelaysIgnoredLagsByBeltSpeedTimesTotalDelay) {
   // Fig. 4.18: with every delay set to zero in the model, the effector trails the part by v_c·τa.
   for (double vc : {100.0, 150.0}) {
     const auto run = simulate(ideal_cell(vc, 200.0, {"path.delays=ignored"}));
-    ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
+    // A lag of 9.6 or 14.4 mm is not what the cell was asked for: the run says so.
+    ASSERT_EQ(run.summary.status, "degraded") << run.summary.reason;
+    EXPECT_NE(run.summary.reason.find("more than simulation.sync_tolerance_mm = 2 mm"), std::string::npos)
+        << run.summary.reason;
     const double expected = -vc * 1e-3 * 0.0961;
     ASSERT_TRUE(run.summary.sync_error);
     EXPECT_NEAR(run.summary.sync_error->mean, expected, 0.1 * std::abs(expected)) << vc;
@@ -75,7 +78,8 @@ TEST(Simulation, ConveyorStopAndRestartDuringSynchronisation) {
   // the error is back below 0.5 mm.
   const auto sc = load_scenario(scenario_path("stop-restart"), {"motion_controller.alter_quantum_mm=0.000001"});
   const auto run = simulate(sc);
-  ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
+  // The abrupt stop leaves the effector v_c·τa ahead until the controller sees it: over 2 mm.
+  ASSERT_EQ(run.summary.status, "degraded") << run.summary.reason;
   const double ta = sc.plant.conveyor.stop_time, tb = sc.plant.conveyor.restart_time;
   ASSERT_LT(*run.summary.sync_start_time, ta - 0.5) << "the stop must fall in synchronisation";
   const auto& tr = run.trace;
@@ -90,6 +94,47 @@ TEST(Simulation, ConveyorStopAndRestartDuringSynchronisation) {
   EXPECT_NEAR(x_first, x_last, 1e-3);
   EXPECT_LT(max_error(tr, tb + 1.0, tb + 4.0), 0.5);
   EXPECT_LT(max_error(tr, ta + 1.0, tb), 0.5);  // at rest with the part
+}
+
+// Issue 15: "ok" only when the interception happened where planned and the synchronisation error
+// after settling stayed within the tolerance; clipped commands always mark the run.
+TEST(HonestStatus, ALagOverTheToleranceIsDegradedAndTheToleranceIsTheScenarios) {
+  const auto lagging = simulate(load_scenario(scenario_path("delays-ignored")));
+  ASSERT_TRUE(lagging.summary.sync_error);
+  EXPECT_GT(lagging.summary.sync_error->max, 0.014);
+  EXPECT_EQ(lagging.summary.status, "degraded");
+  EXPECT_EQ(lagging.summary.reason,
+            "the synchronisation error reached 14.52 mm after settling, more than simulation.sync_tolerance_mm = 2 mm");
+  // The same run judged against 20 mm is ok, byte for byte the same otherwise.
+  const auto tolerant = simulate(load_scenario(scenario_path("delays-ignored"), {"simulation.sync_tolerance_mm=20"}));
+  EXPECT_EQ(tolerant.summary.status, "ok") << tolerant.summary.reason;
+  EXPECT_EQ(tolerant.summary.sync_error->max, lagging.summary.sync_error->max);
+}
+
+TEST(HonestStatus, ClippedCommandsMarkTheRun) {
+  // A port limit equal to V_r: quantisation and the 0.2 % scale error push some increments over it.
+  const auto run = simulate(load_scenario(scenario_path("thesis-cell-100"), {"motion_controller.max_speed_mm_s=200"}));
+  ASSERT_GT(run.summary.clipped_samples, 0);
+  ASSERT_LT(run.summary.sync_error->max, 0.002);  // the error alone would be ok
+  EXPECT_EQ(run.summary.status, "degraded");
+  EXPECT_EQ(run.summary.reason, std::to_string(run.summary.clipped_samples) +
+                                    " samples clipped to the port's limit (motion_controller.max_speed_mm_s = 200)");
+}
+
+TEST(HonestStatus, AnInterceptionAwayFromThePlanFails) {
+  // A 5 % scale error of the robot's own controller puts the effector centimetres from where the
+  // path model sent it.
+  const auto run = simulate(load_scenario(scenario_path("thesis-cell-100"), {"motion_controller.scale_error_pct=5"}));
+  ASSERT_TRUE(run.summary.interception_miss);
+  EXPECT_GT(*run.summary.interception_miss, 0.005);
+  EXPECT_EQ(run.summary.status, "failed");
+  EXPECT_NE(run.summary.reason.find("from the planned point, more than simulation.interception_tolerance_mm = 5 mm"),
+            std::string::npos)
+      << run.summary.reason;
+  // The shipped cell meets its plan within a millimetre and is ok.
+  const auto good = simulate(load_scenario(scenario_path("thesis-cell-100")));
+  EXPECT_EQ(good.summary.status, "ok") << good.summary.reason;
+  EXPECT_LT(*good.summary.interception_miss, 0.001);
 }
 
 TEST(Simulation, InfeasibleInterceptionIsRefusedAndRobotStaysHome) {

@@ -38,6 +38,7 @@ class Recorder {
   std::vector<robot::CounterRegisters> registers_;  // one reading per sample, for the torques
   bool capture_seen_ = false;
   std::optional<double> interception_time_, end_time_;
+  std::optional<double> interception_miss_;
   std::optional<double> last_tracking_sample_;  // last sample before synchronisation proper
   std::optional<double> sync_start_;            // the effector reaches the first synchronisation command
   std::optional<Vec3> sync_start_point_;

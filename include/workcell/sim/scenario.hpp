@@ -61,6 +61,10 @@ struct PlantConfig {
 struct SimulationConfig {
   double fine_step = 0.001;  // target plant time step, s; the used one divides τs exactly
   double max_time = 60.0;    // s
+  // What "ok" means (docs/formats.md, "status"): the effector within this of the planned
+  // interception point when it reaches it, and |e| within sync_tolerance after settling.
+  double interception_tolerance = 0.005;  // m
+  double sync_tolerance = 0.002;          // m
 };
 
 struct OutputConfig {

@@ -46,7 +46,7 @@ struct TorqueSummary {
 };
 
 struct Summary {
-  std::string status;  // ok | refused | aborted | fault | timeout
+  std::string status;  // ok | degraded | failed | refused | aborted | timeout | fault (docs/formats.md)
   std::string reason;  // for anything but ok
   std::string model;
   std::vector<std::pair<std::string, double>> model_parameters;
@@ -56,6 +56,7 @@ struct Summary {
   std::optional<double> departure_time;             // s: the first interception increment (after any wait)
   std::optional<double> interception_time;          // s: the effector reaches the last interception command
   std::optional<Vec3> interception_point;           // true effector position then, m
+  std::optional<double> interception_miss;          // m, |effector − the last interception command| then
   std::optional<double> sync_start_time;            // s: the effector reaches the first synchronisation command
   std::optional<double> sync_end_time;              // s: the effector leaves the part (return command + τd)
   std::optional<double> productive_space;           // m, downstream limit − interception x (4.58)
