@@ -1,6 +1,7 @@
 // workcell design CELL.toml [--json] [--spacing MM] [--sweep --out DIR]; a scenario is a cell file too.
 #include <fmt/core.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,22 @@ struct DesignOptions {
 
 // An infeasible cell is an answer, not an error: it is printed, and the exit status says so.
 constexpr int infeasible_status = 3;
+
+// Parts on a belt are at least a millimetre and at most 100 m apart; nan, inf and 0 are refused.
+constexpr double kMinSpacingMm = 1, kMaxSpacingMm = 1e5;
+const CLI::Validator kSpacing(
+    [](std::string& text) -> std::string {
+      double v = std::nan("");
+      try {
+        std::size_t used = 0;
+        v = std::stod(text, &used);
+        if (used != text.size()) v = std::nan("");
+      } catch (const std::exception&) {
+      }
+      if (std::isfinite(v) && v >= kMinSpacingMm && v <= kMaxSpacingMm) return {};
+      return fmt::format("expected a spacing in [{:g}, {:g}] mm, got {}", kMinSpacingMm, kMaxSpacingMm, text);
+    },
+    "MM");
 
 void run_design(const DesignOptions& o) {
   const auto cell = design::load_cell(o.cell);
@@ -59,7 +76,7 @@ void register_design_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", opts->json, "Print JSON instead of text");
   cmd->add_option("--spacing", opts->spacing_mm, "Rate a stream of parts this far apart on the belt (mm)")
-      ->check(CLI::PositiveNumber);
+      ->check(kSpacing);
   auto* out = cmd->add_option("--out", opts->out, "Directory for design.html (with --sweep)");
   cmd->add_flag("--sweep", opts->sweep, "Write the sweep report with the paper's figures to DIR/design.html")
       ->needs(out);

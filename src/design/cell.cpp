@@ -77,8 +77,8 @@ Station read_station(config::Table& root, Cell& c) {
   if (c.camera_x >= c.upstream_limit)
     cam.fail("station_x_mm", fmt::format("the camera station must be upstream of the working envelope (x < {:.1f} mm)",
                                          c.upstream_limit / mm));
-  c.vision.frame_length = cam.number_or("frame_length_mm", 46, Range::above(0), "mm") * mm;
-  c.vision.transfer_time = cam.number_or("transfer_overhead_ms", 14, Range::at_least(0), "ms") * ms;
+  c.vision.frame_length = cam.number_or("frame_length_mm", 46, Range::between(1, 1000), "mm") * mm;
+  c.vision.transfer_time = cam.number_or("transfer_overhead_ms", 14, Range::between(0, 1000), "ms") * ms;
   double detector_offset_mm = 18;
   if (auto det = root.optional_table("detector"))
     detector_offset_mm = det->number_or("offset_mm", detector_offset_mm, Range::between(-1000, 1000), "mm");
@@ -87,8 +87,8 @@ Station read_station(config::Table& root, Cell& c) {
   bool camera = false;
   std::filesystem::path parts_file;
   if (auto task = root.optional_table("vision")) {
-    processing_ms = task->number_or("processing_ms_per_frame", processing_ms, Range::at_least(0), "ms");
-    matching_ms = task->number_or("matching_ms", matching_ms, Range::at_least(0), "ms");
+    processing_ms = task->number_or("processing_ms_per_frame", processing_ms, Range::between(0, 10000), "ms");
+    matching_ms = task->number_or("matching_ms", matching_ms, Range::between(0, 10000), "ms");
     camera = task->choice_or("source", "ground-truth", {"ground-truth", "camera"}) == "camera";
     parts_file = task->string_or("parts_file", "");  // "": the data directory's, looked for only when needed
   }
@@ -110,7 +110,7 @@ void read_workpiece(config::Table w, Cell& c, const Station& station, double cen
   c.target_z = surface_z + w.number("height_mm", Range::between(-1000, 1000), "mm") * mm;
   const std::string part = w.string_or("part", "");
   const double theta = w.number_or("theta_deg", 0, Range::between(-360, 360), "deg") * deg;
-  const auto length = w.optional_number("length_mm", Range::above(0), "mm");
+  const auto length = w.optional_number("length_mm", Range::between(1, 1000), "mm");
   const bool has_frames = w.has("frames");
   const int frames = static_cast<int>(w.integer_or("frames", 1, 1, 100));
   if (length && has_frames) w.fail("frames", "give length_mm or frames, not both");

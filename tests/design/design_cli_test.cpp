@@ -10,6 +10,7 @@
 #include "support/cli.hpp"
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using workcell::test::slurp;
 
 namespace {
@@ -74,6 +75,33 @@ TEST_F(DesignCli, MalformedCellIsRejectedWithFileLineAndKey) {
   EXPECT_EQ(r.status, 2);
   const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
   EXPECT_THAT(r.err, HasSubstr(bad.string() + ":" + std::to_string(line) + ": path.robot_speed_mm_s"));
+}
+
+TEST_F(DesignCli, AnAbsurdPartLengthIsRefusedNotAnsweredWithNan) {
+  // Issue 15: length_mm = 1e308 printed -nan times, the verdict "over-sized" and exit 0.
+  const auto bad = dir_ / "long.toml";
+  std::string text = slurp(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml");
+  const auto at = text.find("length_mm = 100.0");
+  text.replace(at, 17, "length_mm = 1e308");
+  std::ofstream(bad) << text;
+  const auto r = run("design " + bad.string());
+  EXPECT_EQ(r.status, 2);
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+  EXPECT_THAT(r.err, HasSubstr(bad.string() + ":" + std::to_string(line) +
+                               ": workpiece.length_mm: expected a number [1, 1000] mm, got 1e+308"));
+  EXPECT_THAT(r.out, Not(HasSubstr("nan")));
+}
+
+TEST_F(DesignCli, ASpacingThatIsNoDistanceIsRefused) {
+  for (const char* spacing : {"nan", "0", "inf", "-5", "1e-300", "1e308", "far"}) {
+    const auto r = run("design " + cell("paper-example") + " --spacing " + spacing);
+    EXPECT_NE(r.status, 0) << spacing;
+    EXPECT_THAT(r.err, HasSubstr(std::string("--spacing: expected a spacing in [1, 100000] mm, got ") + spacing));
+    EXPECT_THAT(r.out, Not(HasSubstr("parts/min")));
+  }
+  const auto ok = run("design " + cell("paper-example") + " --spacing 3000");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_THAT(ok.out, HasSubstr("at 3000 mm:"));
 }
 
 TEST_F(DesignCli, AScenarioAndItsCellFileHaveTheSameDesign) {
