@@ -60,8 +60,10 @@ struct AnalyzeOptions {
 };
 
 void run_analyze(const AnalyzeOptions& o) {
-  if (o.mm_per_px.size() != 2 || !(o.mm_per_px[0] > 0) || !(o.mm_per_px[1] > 0))
-    throw std::invalid_argument("--mm-per-px: expected two positive numbers X,Y (mm per pixel along x and y)");
+  // A pixel on the belt plane is between a micrometre and a metre: nan, inf and 0 are no size.
+  const auto pixel_size = [](double v) { return std::isfinite(v) && v >= 1e-3 && v <= 1e3; };
+  if (o.mm_per_px.size() != 2 || !pixel_size(o.mm_per_px[0]) || !pixel_size(o.mm_per_px[1]))
+    throw std::invalid_argument("--mm-per-px: expected two numbers X,Y in [0.001, 1000] (mm per pixel along x and y)");
   auto parts = load_parts(o.parts);
   const auto image = vision::threshold(vision::read_grey_image(o.image), o.threshold, o.part_is_bright);
   vision::AnalysisConfig config;

@@ -2,10 +2,15 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <bit>
+#include <cstdint>
 #include <fstream>
+#include <iterator>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <string_view>
 
 namespace workcell::vision {
 
@@ -34,12 +39,111 @@ void BinaryImage::append(const BinaryImage& below) {
   height_ += below.height_;
 }
 
+namespace {
+
+[[noreturn]] void refuse(const std::filesystem::path& file, const std::string& why) {
+  throw std::invalid_argument(fmt::format("{}: {}", file.string(), why));
+}
+
+// Checked before any pixel is decoded, so a header that lies costs nothing (docs/vision.md).
+void check_size(const std::filesystem::path& file, std::int64_t width, std::int64_t height) {
+  if (width >= 1 && height >= 1 && width <= kMaxImageSide && height <= kMaxImageSide &&
+      width * height <= kMaxImagePixels)
+    return;
+  refuse(file, fmt::format("the header claims {} x {} pixels; a camera image is 1 to {} pixels a side and at most {} "
+                           "pixels in all",
+                           width, height, kMaxImageSide, kMaxImagePixels));
+}
+
+// A PGM header's next number, past whitespace and # comments; -1 when there is none.
+std::int64_t pgm_number(std::istream& in) {
+  int c = in.get();
+  for (;;) {
+    if (c == '#') {
+      while (c != EOF && c != '\n' && c != '\r') c = in.get();
+    } else if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f') {
+      c = in.get();
+    } else {
+      break;
+    }
+  }
+  if (c < '0' || c > '9') return -1;
+  std::int64_t v = 0;
+  for (int digits = 0; c >= '0' && c <= '9'; c = in.get())
+    if (++digits <= 12) v = v * 10 + (c - '0');  // more digits: too large anyway
+  if (c != EOF) in.unget();
+  return v;
+}
+
+// Netpbm's grey map, binary (P5) or plain (P2), 8 or 16 bits: samples scaled from [0, maxval] to
+// [0, 255].
+GreyImage read_pgm(const std::filesystem::path& file, std::istream& in, bool plain) {
+  const std::int64_t width = pgm_number(in), height = pgm_number(in), maxval = pgm_number(in);
+  if (width < 0 || height < 0 || maxval < 0) refuse(file, "not a PGM image: its header lacks width, height or maxval");
+  check_size(file, width, height);
+  if (maxval < 1 || maxval > 65535) refuse(file, fmt::format("PGM maxval {} is not in [1, 65535]", maxval));
+  GreyImage g;
+  g.width = static_cast<int>(width);
+  g.height = static_cast<int>(height);
+  const auto n = static_cast<std::size_t>(width * height);
+  g.pixels.resize(n);
+  const auto scaled = [&](std::int64_t v) {
+    if (v > maxval) refuse(file, fmt::format("a pixel value {} is above the PGM maxval {}", v, maxval));
+    return static_cast<std::uint8_t>((v * 255 + maxval / 2) / maxval);
+  };
+  if (plain) {
+    for (auto& px : g.pixels) {
+      const auto v = pgm_number(in);
+      if (v < 0) refuse(file, fmt::format("the PGM image ends before its {} x {} pixels", width, height));
+      px = scaled(v);
+    }
+    return g;
+  }
+  in.get();  // the single whitespace after maxval
+  const std::size_t bytes = maxval < 256 ? 1 : 2;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  const auto at = in.tellg();
+  if (ec || at < 0 || size < static_cast<std::uintmax_t>(at) + n * bytes)
+    refuse(file, fmt::format("the PGM image ends before its {} x {} pixels", width, height));
+  std::vector<unsigned char> data(n * bytes);
+  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
+  if (static_cast<std::size_t>(in.gcount()) != data.size())
+    refuse(file, fmt::format("the PGM image ends before its {} x {} pixels", width, height));
+  for (std::size_t i = 0; i < n; ++i)
+    g.pixels[i] = scaled(bytes == 1 ? data[i] : (std::int64_t{data[2 * i]} << 8) | data[2 * i + 1]);
+  return g;
+}
+
+}  // namespace
+
 GreyImage read_grey_image(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw std::invalid_argument(fmt::format("{}: no such image file", file.string()));
-  const cv::Mat m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw std::invalid_argument(fmt::format("{}: not a readable PGM or PNG image", file.string()));
+  std::ifstream in(file, std::ios::binary);
+  unsigned char magic[24] = {};
+  in.read(reinterpret_cast<char*>(magic), 2);
+  if (in.gcount() == 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '2'))
+    return read_pgm(file, in, magic[1] == '2');
+  // PNG: the signature, then the IHDR chunk with the width and height (big-endian).
+  in.read(reinterpret_cast<char*>(magic) + 2, sizeof(magic) - 2);
+  constexpr unsigned char kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() != sizeof(magic) - 2 || !std::equal(std::begin(kPng), std::end(kPng), magic) ||
+      std::string_view(reinterpret_cast<const char*>(magic) + 12, 4) != "IHDR")
+    refuse(file, "not a PGM (P5, P2) or PNG image");
+  const auto be32 = [&](int at) {
+    return (std::int64_t{magic[at]} << 24) | (std::int64_t{magic[at + 1]} << 16) | (std::int64_t{magic[at + 2]} << 8) |
+           magic[at + 3];
+  };
+  check_size(file, be32(16), be32(20));
+  cv::Mat m;
+  try {
+    m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    refuse(file, fmt::format("not a readable PNG image ({})", e.what()));
+  }
+  if (m.empty()) refuse(file, "not a readable PGM or PNG image");
   GreyImage g;
   g.width = m.cols;
   g.height = m.rows;

@@ -67,6 +67,11 @@ TEST_F(VisionCli, BadInputIsNamedAndFails) {
   const auto scale = run("vision analyze " + image + " --mm-per-px 2");
   EXPECT_NE(scale.status, 0);
   EXPECT_NE(scale.err.find("--mm-per-px"), std::string::npos) << scale.err;
+  for (const char* size : {"inf,1", "nan,1", "0,1", "2,1e308", "2,-1"}) {
+    const auto bad = run("vision analyze " + image + " --mm-per-px " + size);
+    EXPECT_NE(bad.status, 0) << size;
+    EXPECT_NE(bad.err.find("--mm-per-px: expected two numbers X,Y in [0.001, 1000]"), std::string::npos) << bad.err;
+  }
   const auto part = run("vision render sprocket --x-mm 0 --y-mm 0 --theta-deg 0 --out " + (dir_ / "x.pgm").string());
   EXPECT_NE(part.status, 0);
   EXPECT_NE(part.err.find("sprocket"), std::string::npos) << part.err;

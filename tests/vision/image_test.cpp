@@ -77,5 +77,67 @@ TEST(Image, UnreadableFilesAreNamed) {
   std::filesystem::remove(junk);
 }
 
+// A file with exactly these bytes.
+std::filesystem::path write_bytes(const std::string& name, const std::string& bytes) {
+  const auto file = temp(name);
+  std::ofstream(file, std::ios::binary) << bytes;
+  return file;
+}
+
+// The message read_grey_image refuses `file` with, or "" when it reads it.
+std::string refusal(const std::filesystem::path& file) {
+  try {
+    read_grey_image(file);
+    return {};
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+TEST(Image, PgmMaxvalIsHonoured) {
+  // Issue 15: maxval 100 and 1000 files were read as if their maxval were 255.
+  const auto eight =
+      write_bytes("maxval100.pgm", std::string("P5\n# a comment\n4 1\n100\n") + '\0' + '\x32' + '\x3c' + 'd');
+  const GreyImage a = read_grey_image(eight);
+  EXPECT_EQ(a.pixels, (std::vector<std::uint8_t>{0, 128, 153, 255}));  // 0, 50, 60, 100 of 100
+  EXPECT_EQ(threshold(a, 128, false).count(0, 1), 1);                  // 60 % grey is belt, not part
+  std::string wide = "P5 3 1 1000\n";
+  for (int v : {0, 500, 1000}) wide += {static_cast<char>(v >> 8), static_cast<char>(v & 0xff)};
+  const auto sixteen = write_bytes("maxval1000.pgm", wide);
+  EXPECT_EQ(read_grey_image(sixteen).pixels, (std::vector<std::uint8_t>{0, 128, 255}));
+  const auto plain = write_bytes("plain.pgm", "P2\n3 1\n15\n0 5 15\n");
+  EXPECT_EQ(read_grey_image(plain).pixels, (std::vector<std::uint8_t>{0, 85, 255}));
+  const auto over = write_bytes("over.pgm", "P2 2 1 10 3 11\n");
+  EXPECT_EQ(refusal(over), over.string() + ": a pixel value 11 is above the PGM maxval 10");
+  const auto zero = write_bytes("zero.pgm", "P2 1 1 0 0\n");
+  EXPECT_EQ(refusal(zero), zero.string() + ": PGM maxval 0 is not in [1, 65535]");
+  for (const auto& f : {eight, sixteen, plain, over, zero}) std::filesystem::remove(f);
+}
+
+TEST(Image, HeaderSizesAreCheckedBeforeDecoding) {
+  // A PGM claiming 100000 × 100000 pixels (an OpenCV assertion before) and a PNG claiming
+  // 32000 × 32000 (2 GB decoded before): refused from the header, naming the file.
+  const auto pgm = write_bytes("huge.pgm", "P5\n100000 100000\n255\n" + std::string(16, '\0'));
+  EXPECT_EQ(refusal(pgm), pgm.string() +
+                              ": the header claims 100000 x 100000 pixels; a camera image is 1 to 16384 pixels a side "
+                              "and at most 67108864 pixels in all");
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\0\0\x7d\0\0\0\x7d\0", 8);  // 32000, 32000
+  png += std::string("\x08\0\0\0\0", 5) + std::string(64, 'x');
+  const auto big = write_bytes("huge.png", png);
+  EXPECT_EQ(refusal(big), big.string() +
+                              ": the header claims 32000 x 32000 pixels; a camera image is 1 to 16384 pixels a side "
+                              "and at most 67108864 pixels in all");
+  const auto empty = write_bytes("empty.pgm", "P5 0 5 255\n");
+  EXPECT_NE(refusal(empty).find("claims 0 x 5 pixels"), std::string::npos) << refusal(empty);
+  // A header that promises more pixels than the file holds.
+  const auto short_file = write_bytes("short.pgm", "P5 10 10 255\n" + std::string(99, 'x'));
+  EXPECT_EQ(refusal(short_file), short_file.string() + ": the PGM image ends before its 10 x 10 pixels");
+  const auto bmp = write_bytes("picture.bmp", "BM" + std::string(100, '\0'));
+  EXPECT_EQ(refusal(bmp), bmp.string() + ": not a PGM (P5, P2) or PNG image");
+  for (const auto& f : {pgm, big, empty, short_file, bmp}) std::filesystem::remove(f);
+}
+
 }  // namespace
 }  // namespace workcell::vision

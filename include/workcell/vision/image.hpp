@@ -50,8 +50,13 @@ struct GreyImage {
   std::vector<std::uint8_t> pixels;  // row-major
 };
 
-// Reads a PGM or PNG file as 8-bit grey (colour is converted). Throws std::invalid_argument naming
-// the file when it cannot be read.
+// The largest image read_grey_image decodes: a camera's frames, not a poster (docs/vision.md).
+constexpr std::int64_t kMaxImageSide = 16384;                    // pixels, each side
+constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 26;  // 67 Mpx in all
+
+// Reads a PGM (P5 or P2, any maxval up to 65535, scaled to 0 … 255) or PNG file as 8-bit grey
+// (colour is converted). The size in the header is checked before anything is decoded. Throws
+// std::invalid_argument naming the file when it cannot be read or its size is not a camera's.
 GreyImage read_grey_image(const std::filesystem::path& file);
 
 // A pixel is part when its value is below the threshold (dark part on a bright belt), or at or
