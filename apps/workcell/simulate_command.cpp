@@ -1,4 +1,5 @@
 // workcell simulate SCENARIO [--set key=value]... [--out DIR]
+#include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
@@ -20,8 +21,10 @@ struct SimulateOptions {
 void run_simulate(const SimulateOptions& o) {
   // Everything is checked before anything runs or is written.
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
+  const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
+  check_output_directory(dir);
   const auto run = sim::simulate(scenario);
-  write_run_outputs(o.out.empty() ? scenario.output.directory : o.out, run, o.quiet);
+  write_run_outputs(dir, run, o.quiet);
   // Anything but a cycle that met its tolerances is said by the exit status too.
   if (const int status = run_exit_status(run.summary); status != 0) throw CLI::RuntimeError(status);
 }

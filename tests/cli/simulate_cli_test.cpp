@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "support/cli.hpp"
 
@@ -93,6 +94,44 @@ TEST_F(SimulateCli, BadScenarioStopsBeforeAnythingIsWritten) {
   EXPECT_THAT(r.err, HasSubstr(bad.string() + ":"));
   EXPECT_THAT(r.err, HasSubstr("path.robot_speed_mm_s: expected a number (0, 5000] mm/s, got -3"));
   EXPECT_FALSE(fs::exists(out_));
+}
+
+// Issue 15: the output directory is checked before the run, and holds one run's complete files.
+TEST_F(SimulateCli, AnUnusableOutputDirectoryIsNamedBeforeTheRun) {
+  std::ofstream(dir_ / "afile") << "x";
+  const auto under_a_file =
+      run("simulate " + scenario("thesis-cell-100") + " --out " + (dir_ / "afile" / "out").string());
+  EXPECT_EQ(under_a_file.status, 1);
+  EXPECT_THAT(under_a_file.err,
+              HasSubstr("error: cannot write the run's files to " + (dir_ / "afile" / "out").string() +
+                        ": cannot create " + (dir_ / "afile").string()));
+  EXPECT_EQ(under_a_file.out, "");  // nothing was run: no outcome printed
+  const auto a_file = run("simulate " + scenario("thesis-cell-100") + " --out " + (dir_ / "afile").string());
+  EXPECT_EQ(a_file.status, 1);
+  EXPECT_THAT(a_file.err, HasSubstr((dir_ / "afile").string() + ": it exists and is not a directory"));
+  // A directory with other files is not replaced, and keeps them.
+  fs::create_directories(dir_ / "notes");
+  std::ofstream(dir_ / "notes" / "notes.txt") << "mine";
+  const auto foreign = run("simulate " + scenario("thesis-cell-100") + " --out " + (dir_ / "notes").string());
+  EXPECT_EQ(foreign.status, 1);
+  EXPECT_THAT(foreign.err, HasSubstr("it holds notes.txt, which is not a run's file"));
+  EXPECT_EQ(slurp(dir_ / "notes" / "notes.txt"), "mine");
+  EXPECT_FALSE(fs::exists(dir_ / "notes" / "summary.json"));
+}
+
+TEST_F(SimulateCli, ARerunReplacesThePreviousRunWhole) {
+  ASSERT_EQ(run("simulate " + scenario("thesis-cell-100") + " --quiet --out " + out_.string()).status, 0);
+  ASSERT_TRUE(fs::exists(out_ / "report.html"));
+  // Without a report this time: the previous run's report does not stay beside the new summary.
+  const auto again = run("simulate " + scenario("thesis-cell-150") + " --quiet --set output.html_report=false --out " +
+                         out_.string() + "/");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_FALSE(fs::exists(out_ / "report.html"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(out_ / "summary.json"))["scenario"], "thesis-cell-150");
+  // Nothing is left beside it: the files were written in a sibling that became the directory.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_.path())) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"out"});
 }
 
 TEST_F(SimulateCli, BadOverrideNamesTheOverride) {
