@@ -12,7 +12,7 @@ endif()
 option(WORKCELL_WERROR "Treat compiler warnings as errors" OFF)
 option(WORKCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WORKCELL_BENCHMARKS "Build the benchmarks" ON)
-option(WORKCELL_FUZZ "Build the link decoder's fuzzer (clang only) and its corpus generator (scripts/fuzz)" OFF)
+option(WORKCELL_FUZZ "Build the fuzzers of the link decoder and the scenario reader (clang only) (scripts/fuzz)" OFF)
 
 include(cmake/Warnings.cmake)
 
@@ -26,6 +26,13 @@ find_package(orocos_kdl REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 if(WORKCELL_BENCHMARKS)
   find_package(benchmark REQUIRED)
+endif()
+
+# A fuzzing build instruments every module for libFuzzer's coverage, with ASan and UBSan
+# (fuzz/CMakeLists.txt, scripts/fuzz).
+if(WORKCELL_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # One library per module; each depends only on modules listed before it (docs/architecture.md).
