@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,25 +34,29 @@ struct RobotOptions {
   bool no_friction = false;
 };
 
-std::vector<double> checked(const std::vector<double>& v, std::size_t n, const char* option, const char* what) {
+// Each number finite and within ±`limit`: far beyond any arm's (ten turns of a joint, 100 rad/s,
+// 10⁴ rad/s², 100 m), so that only nonsense is refused and no answer is made of it.
+std::vector<double> checked(const std::vector<double>& v, std::size_t n, const char* option, const char* what,
+                            double limit) {
   if (v.size() != n)
     throw std::invalid_argument(
         fmt::format("{}: expected {} comma-separated numbers ({}), got {}", option, n, what, v.size()));
   for (const double x : v)
-    if (!std::isfinite(x)) throw std::invalid_argument(fmt::format("{}: {} is not a finite number", option, x));
+    if (!std::isfinite(x) || std::abs(x) > limit)
+      throw std::invalid_argument(fmt::format("{}: {} is not a number in [{:g}, {:g}]", option, x, -limit, limit));
   return v;
 }
 
-Joints joints_of(const std::vector<double>& v, const char* option, const char* what, double scale = 1.0) {
-  const auto c = checked(v, robot::kJoints, option, what);
+Joints joints_of(const std::vector<double>& v, const char* option, const char* what, double limit, double scale = 1.0) {
+  const auto c = checked(v, robot::kJoints, option, what, limit);
   Joints q;
   for (int i = 0; i < robot::kJoints; ++i) q[i] = c[static_cast<std::size_t>(i)] * scale;
   return q;
 }
 
 Joints joint_angles(const RobotOptions& o) {
-  if (!o.q_deg.empty()) return joints_of(o.q_deg, "--q-deg", "joint angles in degrees", units::deg);
-  return joints_of(o.q_rad, "--q-rad", "joint angles in radians");
+  if (!o.q_deg.empty()) return joints_of(o.q_deg, "--q-deg", "joint angles in degrees", 3600, units::deg);
+  return joints_of(o.q_rad, "--q-rad", "joint angles in radians", 20 * std::numbers::pi);
 }
 
 robot::RobotModel load(const RobotOptions& o) { return robot::load_robot(robot::resolve_robot(o.model)); }
@@ -82,8 +87,8 @@ void run_fk(const RobotOptions& o) {
 void run_ik(const RobotOptions& o) {
   const robot::Kinematics kin(load(o));
   const auto filter = robot::ConfigurationFilter::parse(o.config);
-  const auto xyz = checked(o.position, 3, "--position-m", "x,y,z in metres");
-  const auto rpy = checked(o.rpy_deg, 3, "--rpy-deg", "roll,pitch,yaw in degrees about the fixed x, y, z axes");
+  const auto xyz = checked(o.position, 3, "--position-m", "x,y,z in metres", 100);
+  const auto rpy = checked(o.rpy_deg, 3, "--rpy-deg", "roll,pitch,yaw in degrees about the fixed x, y, z axes", 3600);
   const robot::Pose target =
       robot::Pose::from_xyz_rpy({xyz[0], xyz[1], xyz[2]}, Vec3(rpy[0], rpy[1], rpy[2]) * units::deg);
   const robot::IkSolutions all = kin.inverse(target);
@@ -108,8 +113,8 @@ void run_jacobian(const RobotOptions& o) {
 
 // Friction only enters torques, so the inertia matrix does not ask the file for it.
 robot::DynamicsOptions dynamics_options(const RobotOptions& o, bool with_friction) {
-  if (!std::isfinite(o.gravity)) throw std::invalid_argument("--gravity-m-s2: not a finite number");
-  if (!(o.payload >= 0) || !std::isfinite(o.payload)) throw std::invalid_argument("--payload-kg: expected a mass >= 0");
+  if (!(std::abs(o.gravity) <= 100)) throw std::invalid_argument("--gravity-m-s2: expected a number in [-100, 100]");
+  if (!(o.payload >= 0 && o.payload <= 1000)) throw std::invalid_argument("--payload-kg: expected a mass in [0, 1000]");
   robot::DynamicsOptions d;
   d.gravity = o.gravity;
   d.payload.mass = o.payload;  // a point mass at the tool frame's origin
@@ -120,8 +125,8 @@ robot::DynamicsOptions dynamics_options(const RobotOptions& o, bool with_frictio
 
 void run_rne(const RobotOptions& o) {
   const robot::Dynamics dyn(load(o), dynamics_options(o, true));
-  const Joints tau = dyn.inverse(joint_angles(o), joints_of(o.qd, "--qd-rad-s", "joint velocities in rad/s"),
-                                 joints_of(o.qdd, "--qdd-rad-s2", "joint accelerations in rad/s^2"));
+  const Joints tau = dyn.inverse(joint_angles(o), joints_of(o.qd, "--qd-rad-s", "joint velocities in rad/s", 100),
+                                 joints_of(o.qdd, "--qdd-rad-s2", "joint accelerations in rad/s^2", 1e4));
   print({{"torque_nm", list(tau)}});
 }
 

@@ -114,6 +114,18 @@ TEST_F(RobotCli, BadInputIsRefusedWithAClearMessage) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no link mass data"), std::string::npos) << r.err;
 
+  // Issue 15: nonsense numbers gave an all-null pose or torque with exit status 0.
+  r = run_robot("fk --model puma560 --q-deg 1e308,0,0,0,0,0");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--q-deg: 1e+308 is not a number in [-3600, 3600]"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  r = run_robot("rne --model puma560 --q-deg 0,0,0,0,0,0 --qd-rad-s 1e308,0,0,0,0,0 --qdd-rad-s2 0,0,0,0,0,0");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--qd-rad-s: 1e+308 is not a number in [-100, 100]"), std::string::npos) << r.err;
+  r = run_robot("ik --model puma560 --position-m 1e300,0,0 --rpy-deg 0,0,0");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--position-m: 1e+300 is not a number in [-100, 100]"), std::string::npos) << r.err;
+
   const auto bad = dir_ / "bad-robot.toml";
   std::string text = test::slurp(std::string(WORKCELL_SOURCE_DIR) + "/robots/puma560.toml");
   text.replace(text.find("a_m = 0.4318"), 12, "a_m = \"long\"");
