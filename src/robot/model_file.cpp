@@ -15,10 +15,16 @@ namespace {
 using config::Range;
 using config::Table;
 
+// No arm this code models is longer than 10 m, heavier in inertia than 10⁴ kg m² or geared beyond
+// 10⁴: the bounds only refuse nonsense (a_m = 1e308), whose kinematics would be nan.
+const Range kLength = Range::between(-10, 10);         // m
+const Range kInertia = Range::between(-1e4, 1e4);      // kg m²
+const Range kDriveNumber = Range::between(-1e4, 1e4);  // gear ratio, N m
+
 Vec3 vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
 Pose read_frame(Table t) {
-  const Vec3 xyz = vec3(t.numbers("xyz_m", 3, Range::any(), "m"));
+  const Vec3 xyz = vec3(t.numbers("xyz_m", 3, kLength, "m"));
   const Vec3 rpy = vec3(t.numbers("rpy_deg", 3, Range::between(-360, 360), "deg")) * units::deg;
   return Pose::from_xyz_rpy(xyz, rpy);
 }
@@ -26,9 +32,9 @@ Pose read_frame(Table t) {
 LinkInertia read_link(Table t) {
   LinkInertia l;
   l.mass = t.number("mass_kg", Range::at_least(0), "kg");
-  l.com = vec3(t.numbers("com_m", 3, Range::any(), "m"));
+  l.com = vec3(t.numbers("com_m", 3, kLength, "m"));
   // Corke's order: Ixx, Iyy, Izz, Ixy, Iyz, Ixz.
-  const auto i = t.numbers("inertia_kg_m2", 6, Range::any(), "kg m^2");
+  const auto i = t.numbers("inertia_kg_m2", 6, kInertia, "kg m^2");
   l.inertia << i[0], i[3], i[5], i[3], i[1], i[4], i[5], i[4], i[2];
   if (l.inertia.allFinite()) {
     const double smallest = Eigen::SelfAdjointEigenSolver<Mat3>(l.inertia, Eigen::EigenvaluesOnly).eigenvalues()(0);
@@ -42,10 +48,10 @@ LinkInertia read_link(Table t) {
 Drive read_drive(Table t) {
   Drive d;
   d.motor_inertia = t.number("motor_inertia_kg_m2", Range::at_least(0), "kg m^2");
-  d.gear_ratio = t.number("gear_ratio", Range::any());
+  d.gear_ratio = t.number("gear_ratio", kDriveNumber);
   if (d.gear_ratio == 0.0) t.fail("gear_ratio", "expected a non-zero number, got 0");
   d.viscous = t.number("viscous_nm_s_rad", Range::at_least(0), "N m s/rad");
-  const auto tc = t.numbers("coulomb_nm", 2, Range::any(), "N m");
+  const auto tc = t.numbers("coulomb_nm", 2, kDriveNumber, "N m");
   d.coulomb_positive = tc[0];
   d.coulomb_negative = tc[1];
   if (tc[0] < 0 || tc[1] > 0)
@@ -101,8 +107,8 @@ RobotModel read_model(config::Document& doc) {
     Table& t = joints[i];
     JointSpec& j = m.joints[i];
     j.name = t.string_or("name", fmt::format("joint {}", i + 1));
-    j.d = t.number("d_m", Range::any(), "m");
-    j.a = t.number("a_m", Range::any(), "m");
+    j.d = t.number("d_m", kLength, "m");
+    j.a = t.number("a_m", kLength, "m");
     j.alpha = t.number("alpha_deg", Range::between(-360, 360), "deg") * units::deg;
     j.offset = t.number_or("offset_deg", 0.0, Range::between(-360, 360), "deg") * units::deg;
     j.sign = static_cast<int>(t.integer_or("sign", 1, -1, 1));

@@ -99,6 +99,14 @@ TEST(RobotFiles, OutOfRangeValuesAreReported) {
   EXPECT_EQ(issues.size(), 5U);
 }
 
+TEST(RobotFiles, LengthsAnArmCannotHaveAreRefused) {
+  // Issue 15: a_m = 1e308 was accepted, and inverse kinematics then answered q = 0 within limits.
+  std::string text = replace_once(shipped_text(), "a_m = 0.4318", "a_m = 1e308");
+  const auto issues = issues_of(text);
+  EXPECT_TRUE(has_issue(issues, "joint[1].a_m", line_of(text, "a_m = 1e308"), "[-10, 10] m, got 1e+308"));
+  EXPECT_EQ(issues.size(), 1U);
+}
+
 TEST(RobotFiles, SectionsMustBeGivenForEveryJointOrNone) {
   const std::string shipped = shipped_text();
   const auto drive = shipped.find("[joint.drive]", shipped.find("name = \"wrist bend\""));
