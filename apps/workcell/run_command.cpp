@@ -74,10 +74,11 @@ nlohmann::ordered_json host_json(const remote::FeedbackHostReport& r) {
           {"end", r.end}};
 }
 
-void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
-                      const std::string& cell, const Scheduling& link_thread,
-                      const std::optional<remote::FeedbackElsewhere>& elsewhere,
-                      const std::function<std::optional<remote::FeedbackHostReport>()>& finish_elsewhere) {
+// Each returns the run's exit status (run_exit_status).
+int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
+                     const std::string& cell, const Scheduling& link_thread,
+                     const std::optional<remote::FeedbackElsewhere>& elsewhere,
+                     const std::function<std::optional<remote::FeedbackHostReport>()>& finish_elsewhere) {
   remote::RemoteOptions options;
   options.cell = link::LoopbackAddress::parse(cell);
   options.chaos_packets = o.chaos_packets;
@@ -119,10 +120,11 @@ void run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const 
     fmt::print("  state to command: {}\n", j["state_to_command"].dump());
     if (j.contains("feedback_elsewhere")) fmt::print("  feedback elsewhere: {}\n", j["feedback_elsewhere"].dump());
   }
+  return run_exit_status(result.run.summary);
 }
 
-void run_in_process(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
-                    const Scheduling& link_thread) {
+int run_in_process(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
+                   const Scheduling& link_thread) {
   sim::RealtimeOptions options;
   options.fifo_priority = link_thread.fifo_priority;
   options.cpus = link_thread.cpus;
@@ -130,10 +132,12 @@ void run_in_process(const RunOptions& o, const sim::Scenario& scenario, const st
   const auto result = sim::run_realtime(scenario, options);
   write_run_outputs(dir, result.run, o.quiet);
   write_file(dir / "runtime.json", runtime::to_json(result.runtime).dump(2) + "\n");
-  if (o.quiet) return;
-  // Said once, clearly: what this machine did not allow (CI runs without real-time privileges).
-  for (const auto& line : result.runtime.not_applied) fmt::print("  not applied: {}\n", line);
-  if (o.stats) print_stats(result.runtime);
+  if (!o.quiet) {
+    // Said once, clearly: what this machine did not allow (CI runs without real-time privileges).
+    for (const auto& line : result.runtime.not_applied) fmt::print("  not applied: {}\n", line);
+    if (o.stats) print_stats(result.runtime);
+  }
+  return run_exit_status(result.run.summary);
 }
 
 // The arguments that start another process of this run: the same scenario and placement.
@@ -158,7 +162,7 @@ void run_feedback_process(const RunOptions& o, const sim::Scenario& scenario, co
   if (o.stats) fmt::print("  execution: {}\n", runtime::to_json(report.execution).dump());
 }
 
-void run_realtime(const RunOptions& o) {
+int run_realtime(const RunOptions& o) {
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
   const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
   const auto p = o.placement.empty() ? placement::single_thread() : placement::load(o.placement);
@@ -175,11 +179,13 @@ void run_realtime(const RunOptions& o) {
     if (pi != link_site.process) {
       if (!layout.feedback || layout.feedback->process != pi) {
         if (!o.quiet) fmt::print("process {}: no task of this scenario runs here\n", o.process);
-        return;
+        return 0;
       }
-      return run_feedback_process(o, scenario, p, p.processes[pi].threads[layout.feedback->thread], session);
+      run_feedback_process(o, scenario, p, p.processes[pi].threads[layout.feedback->thread], session);
+      return 0;
     }
   }
+  check_output_directory(dir);  // before anything runs
   const auto link_scheduling = scheduling(o, link_thread);
   if (!layout.feedback_elsewhere()) {
     if (o.cell.empty()) return run_in_process(o, scenario, dir, link_scheduling);
@@ -229,8 +235,8 @@ void run_realtime(const RunOptions& o) {
     return host_report;
   };
   try {
-    run_against_cell(o, scenario, dir, cell, link_scheduling, elsewhere,
-                     [&] { return finish(std::chrono::milliseconds(10'000)); });
+    return run_against_cell(o, scenario, dir, cell, link_scheduling, elsewhere,
+                            [&] { return finish(std::chrono::milliseconds(10'000)); });
   } catch (...) {
     finish(std::chrono::milliseconds(0));
     throw;
@@ -265,7 +271,10 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--lock-memory", opts->lock_memory, "Lock the process's memory (mlockall, where permitted)");
   cmd->add_flag("--stats", opts->stats, "Print the per-task statistics of runtime.json");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
-  cmd->callback([opts] { run_realtime(*opts); });
+  // Anything but a cycle that met its tolerances is said by the exit status too (docs/formats.md).
+  cmd->callback([opts] {
+    if (const int status = run_realtime(*opts); status != 0) throw CLI::RuntimeError(status);
+  });
 }
 
 }  // namespace workcell::cli

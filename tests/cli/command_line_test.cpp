@@ -23,13 +23,13 @@ TEST_F(CommandLine, VersionIsPrintedWithoutASubcommand) {
 }
 
 TEST_F(CommandLine, OverridesMayComeBeforeTheScenario) {
-  const std::string sets = " --set conveyor.speed_mm_s=150 --set path.delays=ignored ";
+  const std::string sets = "  --set conveyor.speed_mm_s=150 --set path.robot_speed_mm_s=250 ";
   const auto before = run("simulate --quiet" + sets + kScenario + " --out " + (dir_ / "before").string());
   ASSERT_EQ(before.status, 0) << before.err;
   const auto after = run("simulate --quiet " + kScenario + sets + "--out " + (dir_ / "after").string());
   ASSERT_EQ(after.status, 0) << after.err;
   const auto summary = slurp(dir_ / "before/summary.json");
-  EXPECT_THAT(summary, HasSubstr("\"delays\": \"ignored\""));
+  EXPECT_THAT(summary, HasSubstr("\"robot_speed_mm_s\": 250.0"));
   EXPECT_EQ(summary, slurp(dir_ / "after/summary.json"));
   // A --set without its value is an error that says so, not a scenario taken as the value.
   const auto missing = run("simulate " + kScenario + " --set");

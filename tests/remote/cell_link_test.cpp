@@ -169,7 +169,7 @@ TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheFeedbackProcessIsKilled) {
   std::this_thread::sleep_for(9s);  // synchronising
   feedback.kill_now();
   feedback.wait();
-  EXPECT_EQ(ctl->wait(), 0) << ctl->output();
+  EXPECT_EQ(ctl->wait(), 6) << ctl->output();  // aborted (docs/formats.md)
   EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
   const auto summary = json(dir_ / "run/summary.json");
   EXPECT_EQ(summary["status"], "aborted") << summary.dump();
@@ -228,7 +228,7 @@ TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheCellIsKilled) {
   std::this_thread::sleep_for(9s);
   emulator_->kill_now();
   emulator_->wait();
-  EXPECT_EQ(ctl->wait(), 0) << ctl->output();
+  EXPECT_EQ(ctl->wait(), 6) << ctl->output();  // aborted
   const auto summary = json(dir_ / "run/summary.json");
   EXPECT_EQ(summary["status"], "aborted") << summary.dump();
   EXPECT_NE(summary["reason"].get<std::string>().find("link lost: no robot state"), std::string::npos);
