@@ -49,6 +49,7 @@ class RemoteFeedback {
         participant_(o.dds_domain),
         topics_(feedback_topics(o.session)),
         period_(s.controller.feedback->sample_period),
+        record_wait_(ns(s.controller.timing.sample_period / 2)),
         status_(std::make_unique<dds::PublishedSlot<control::CycleStatus>>(
             participant_, topics_.status, dds::status_qos(ns(s.controller.timing.sample_period)))),
         results_(std::make_unique<dds::ChannelTransport<control::FeedbackSample>>(
@@ -86,7 +87,7 @@ class RemoteFeedback {
   }
   // Once the command is on its way: publishes the cycle's status and the counters of a release
   // (in that order, as simulate releases the tasks), then, for the record, waits up to half a
-  // period for the task's answer (its result of the release before), so that the trace holds what
+  // robot period for the task's answer (its result of the release before), so that the trace holds what
   // simulate's does. The path task reads that result next period.
   void after_command() {
     status_slot_->publish();
@@ -96,16 +97,14 @@ class RemoteFeedback {
     pending_.reset();
     ++report_.counters_sent;
     if (release < 1) return;
-    const auto until = Clock::now() + ns(period_ / 2);
+    const auto until = Clock::now() + record_wait_;
     control::Stamped<control::FeedbackSample> r;
     for (;;) {
       while (results_reader_->read_next(r, 0)) {
         ++report_.results;
-        if (r.sequence >= static_cast<std::uint64_t>(release)) {
-          unanswered_ = 0;
-          last_answer_ = Clock::now();
-          return;
-        }
+        unanswered_ = 0;  // late or not, it answers
+        last_answer_ = Clock::now();
+        if (r.sequence >= static_cast<std::uint64_t>(release)) return;
       }
       const auto left = until - Clock::now();
       if (left <= Clock::duration::zero() || !results_reader_->wait(left)) break;
@@ -113,9 +112,9 @@ class RemoteFeedback {
     ++report_.late_results;
     ++unanswered_;
   }
-  // The task has not answered for lost_after releases in a row and the link's loss time (the rule
-  // of a lost link): its thread or process is gone or stalled, and the path task would go on with a
-  // stale correction.
+  // No result at all, late or not, for lost_after releases in a row and the link's loss time (the
+  // rule of a lost link): the task's thread or process is gone or stalled, and the path task would
+  // go on with a stale correction.
   std::optional<std::string> lost() const {
     if (unanswered_ < lost_after_ || Clock::now() - last_answer_ < lost_min_) return std::nullopt;
     return fmt::format("feedback lost: no result from the feedback task for {} releases", lost_after_);
@@ -132,6 +131,9 @@ class RemoteFeedback {
   dds::Participant participant_;
   FeedbackTopics topics_;
   double period_;
+  // At most half a robot period, whatever the feedback task's: the next robot state must find the
+  // thread free.
+  std::chrono::nanoseconds record_wait_;
   std::unique_ptr<dds::PublishedSlot<control::CycleStatus>> status_;
   std::unique_ptr<dds::ChannelTransport<control::FeedbackSample>> results_;
   dds::PublishedSlot<control::CycleStatus>* status_slot_;

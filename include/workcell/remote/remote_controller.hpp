@@ -46,7 +46,7 @@ struct RemoteOptions {
 // How the results of a feedback task elsewhere came back.
 struct FeedbackLink {
   std::uint64_t counters_sent = 0, results = 0;
-  // Results not in within half a period of the counters they answer: the path task used an older
+  // Results not in within half a robot period of the counters they answer: the path task used an older
   // one (and the record shows it).
   std::uint64_t late_results = 0;
 };
