@@ -275,7 +275,9 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   link::Packet packet;
   while (running) {
     const auto status = session.receive(packet, std::chrono::milliseconds(2));
-    if (started && Clock::now() - last_state > loss) {
+    // Only when nothing is waiting: after a stall of this thread the states queued meanwhile are
+    // still to be read, and the robot itself holds after its command timeout.
+    if (started && status != link::ReceiveStatus::accepted && Clock::now() - last_state > loss) {
       out.link_lost = fmt::format("link lost: no robot state for {:.1f} ms",
                                   std::chrono::duration<double, std::milli>(loss).count());
       break;
