@@ -97,7 +97,7 @@ TEST_F(CellLink, TwoProcessesSynchroniseAsTheSimulatorDoes) {
   ASSERT_EQ(sim.status, 0) << sim.err;
   const auto cell = serve(kFeedback);
   auto ctl = controller(kFeedback, cell);
-  ASSERT_EQ(ctl->wait(), 0) << ctl->output();
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
   EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
 
   const auto a = json(dir_ / "sim/summary.json")["sync_error_mm"];
@@ -128,7 +128,7 @@ TEST_F(CellLink, TheFeedbackTaskInAThirdProcessOverDdsSynchronisesAsTheSimulator
   // The only change from the two-process test: the placement file (the run starts the feedback
   // process itself).
   auto ctl = controller(kFeedback, cell, {"--placement", kFeedbackProcess});
-  ASSERT_EQ(ctl->wait(), 0) << ctl->output();
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
   EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
   expect_same_synchronisation(json(dir_ / "sim/summary.json")["sync_error_mm"],
                               json(dir_ / "run/summary.json")["sync_error_mm"]);
@@ -184,7 +184,7 @@ TEST_F(CellLink, ABurstOfBadPacketsIsDroppedAndCountedAndTheMotionIsUnaffected) 
   ASSERT_EQ(sim.status, 0) << sim.err;
   const auto cell = serve(kFeedback);
   auto ctl = controller(kFeedback, cell, {"--chaos-packets", "10000"});
-  ASSERT_EQ(ctl->wait(), 0) << ctl->output();
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
   ASSERT_EQ(emulator_->wait(), 0);
   const auto log = emulator_->output();
   // The commands applied (one per robot period; a loaded machine may make the odd one late), every
