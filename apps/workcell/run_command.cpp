@@ -89,7 +89,6 @@ int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const s
   if (!o.quiet)
     for (const auto& line : result.not_applied) fmt::print("  not applied: {}\n", line);
   const auto host = finish_elsewhere();
-  write_run_outputs(dir, result.run, o.quiet);
   const auto& c = result.counters;
   nlohmann::ordered_json j;
   j["format"] = "workcell-runtime-1";
@@ -115,7 +114,7 @@ int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const s
         {"counters_sent", f->counters_sent}, {"results", f->results}, {"late_results", f->late_results}};
     if (host) j["feedback_elsewhere"]["host"] = host_json(*host);
   }
-  write_file(dir / "runtime.json", j.dump(2) + "\n");
+  write_run_outputs(dir, result.run, o.quiet, j.dump(2) + "\n");
   if (!o.quiet && o.stats) {
     fmt::print("  state to command: {}\n", j["state_to_command"].dump());
     if (j.contains("feedback_elsewhere")) fmt::print("  feedback elsewhere: {}\n", j["feedback_elsewhere"].dump());
@@ -130,8 +129,7 @@ int run_in_process(const RunOptions& o, const sim::Scenario& scenario, const std
   options.cpus = link_thread.cpus;
   options.lock_memory = o.lock_memory;
   const auto result = sim::run_realtime(scenario, options);
-  write_run_outputs(dir, result.run, o.quiet);
-  write_file(dir / "runtime.json", runtime::to_json(result.runtime).dump(2) + "\n");
+  write_run_outputs(dir, result.run, o.quiet, runtime::to_json(result.runtime).dump(2) + "\n");
   if (!o.quiet) {
     // Said once, clearly: what this machine did not allow (CI runs without real-time privileges).
     for (const auto& line : result.runtime.not_applied) fmt::print("  not applied: {}\n", line);

@@ -101,7 +101,7 @@ void check_output_directory(const fs::path& out) {
   fs::remove(probe, ec);
 }
 
-void write_run_outputs(const fs::path& out, const sim::RunResult& run, bool quiet) {
+void write_run_outputs(const fs::path& out, const sim::RunResult& run, bool quiet, const std::string& runtime_json) {
   check_output_directory(out);
   const auto dir = normal(out);
   // Written beside the directory and renamed into place: it holds one run's complete files, or the
@@ -119,6 +119,7 @@ void write_run_outputs(const fs::path& out, const sim::RunResult& run, bool quie
     const auto summary = sim::summary_json(run);
     write_file(fresh / "summary.json", summary.dump(2) + "\n");
     if (run.scenario.output.html_report) write_file(fresh / "report.html", report::run_report_html(run, summary));
+    if (!runtime_json.empty()) write_file(fresh / "runtime.json", runtime_json);
     replace_directory(fresh, dir);
   } catch (const std::exception& e) {
     fs::remove_all(fresh, ec);
