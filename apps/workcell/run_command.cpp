@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "workcell/placement/placement.hpp"
 #include "workcell/remote/feedback_host.hpp"
 #include "workcell/remote/remote_controller.hpp"
+#include "workcell/remote/vision_host.hpp"
 #include "workcell/runtime/runtime.hpp"
 #include "workcell/sim/realtime.hpp"
 #include "workcell/sim/scenario.hpp"
@@ -66,29 +68,31 @@ Scheduling scheduling(const RunOptions& o, const placement::ThreadPlacement& thr
   return {o.fifo_priority ? o.fifo_priority : thread.fifo_priority, o.cpus.empty() ? thread.cpus : o.cpus};
 }
 
-nlohmann::ordered_json host_json(const remote::FeedbackHostReport& r) {
-  return {{"releases", r.releases},
-          {"status_waits", r.status_waits},
-          {"stale_status", r.stale_status},
-          {"execution", runtime::to_json(r.execution)},
-          {"end", r.end}};
+nlohmann::ordered_json host_json(const remote::HostReport& r) {
+  return {{"releases", r.releases}, {"execution", runtime::to_json(r.execution)}, {"end", r.end}};
 }
+
+// What the hosts of the tasks elsewhere that ran on threads of this process reported.
+struct HostReports {
+  std::optional<remote::HostReport> vision;
+  std::optional<remote::FeedbackHostReport> feedback;
+};
 
 // Each returns the run's exit status (run_exit_status).
 int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
                      const std::string& cell, const Scheduling& link_thread,
-                     const std::optional<remote::FeedbackElsewhere>& elsewhere,
-                     const std::function<std::optional<remote::FeedbackHostReport>()>& finish_elsewhere) {
+                     const std::optional<remote::TasksElsewhere>& elsewhere,
+                     const std::function<HostReports()>& finish_elsewhere) {
   remote::RemoteOptions options;
   options.cell = link::LoopbackAddress::parse(cell);
   options.chaos_packets = o.chaos_packets;
-  options.feedback_elsewhere = elsewhere;
+  options.elsewhere = elsewhere;
   options.fifo_priority = link_thread.fifo_priority;
   options.cpus = link_thread.cpus;
   const auto result = remote::run_against_cell(scenario, options);
   if (!o.quiet)
     for (const auto& line : result.not_applied) fmt::print("  not applied: {}\n", line);
-  const auto host = finish_elsewhere();
+  const auto hosts = finish_elsewhere();
   const auto& c = result.counters;
   nlohmann::ordered_json j;
   j["format"] = "workcell-runtime-1";
@@ -109,15 +113,24 @@ int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const s
                {"late", c.late},
                {"foreign", c.foreign}};
   j["link_lost"] = result.link_lost ? nlohmann::ordered_json(*result.link_lost) : nlohmann::ordered_json(nullptr);
+  if (const auto& v = result.vision) {
+    j["vision_elsewhere"] = {{"samples_sent", v->samples_sent}, {"awaited", v->awaited}, {"late", v->late}};
+    if (hosts.vision) j["vision_elsewhere"]["host"] = host_json(*hosts.vision);
+  }
   if (const auto& f = result.feedback) {
     j["feedback_elsewhere"] = {
         {"counters_sent", f->counters_sent}, {"results", f->results}, {"late_results", f->late_results}};
-    if (host) j["feedback_elsewhere"]["host"] = host_json(*host);
+    if (const auto& h = hosts.feedback) {
+      j["feedback_elsewhere"]["host"] = host_json(*h);
+      j["feedback_elsewhere"]["host"]["status_waits"] = h->status_waits;
+      j["feedback_elsewhere"]["host"]["stale_status"] = h->stale_status;
+    }
   }
   write_run_outputs(dir, result.run, o.quiet, j.dump(2) + "\n");
   if (!o.quiet && o.stats) {
     fmt::print("  state to command: {}\n", j["state_to_command"].dump());
-    if (j.contains("feedback_elsewhere")) fmt::print("  feedback elsewhere: {}\n", j["feedback_elsewhere"].dump());
+    for (const char* key : {"vision_elsewhere", "feedback_elsewhere"})
+      if (j.contains(key)) fmt::print("  {}: {}\n", key, j[key].dump());
   }
   return run_exit_status(result.run.summary);
 }
@@ -148,16 +161,61 @@ std::vector<std::string> process_args(const RunOptions& o, const std::string& pr
   return args;
 }
 
-// A process of the placement that is not the link process: its feedback task.
-void run_feedback_process(const RunOptions& o, const sim::Scenario& scenario, const placement::Placement& p,
-                          const placement::ThreadPlacement& thread, const std::string& session) {
+// The host of a task elsewhere on a thread of this process; its report is in once joined.
+template <class Report>
+class HostThread {
+ public:
+  template <class Run>
+  HostThread(Run run, const remote::HostOptions& options, const std::atomic<bool>& stop)
+      : thread_([this, run, options, &stop] { report_ = run(options, &stop); }) {}
+  std::optional<Report> join() {
+    if (thread_.joinable()) thread_.join();
+    return report_;
+  }
+  ~HostThread() { join(); }
+
+ private:
+  std::optional<Report> report_;
+  std::thread thread_;
+};
+
+remote::HostOptions host_options(const RunOptions& o, const placement::Placement& p,
+                                 const placement::ThreadPlacement& thread, const std::string& session) {
   const auto s = scheduling(o, thread);
-  const auto report = remote::run_feedback_host(scenario, {p.dds_domain, session, s.fifo_priority, s.cpus});
+  return {p.dds_domain, session, s.fifo_priority, s.cpus};
+}
+
+void print_host(const RunOptions& o, const char* task, const remote::HostReport& report, const std::string& more) {
   if (o.quiet) return;
   for (const auto& line : report.not_applied) fmt::print("  not applied: {}\n", line);
-  fmt::print("feedback task ({}): {} releases, {} waited for the cycle's status, {} with an older one; {}\n", o.process,
-             report.releases, report.status_waits, report.stale_status, report.end);
+  fmt::print("{} task ({}): {} releases{}; {}\n", task, o.process, report.releases, more, report.end);
   if (o.stats) fmt::print("  execution: {}\n", runtime::to_json(report.execution).dump());
+}
+
+// A process of the placement that is not the link process: its tasks, each on its thread.
+int run_hosts_process(const RunOptions& o, const sim::Scenario& scenario, const placement::Placement& p,
+                      const placement::Layout& layout, std::size_t process, const std::string& session) {
+  const bool vision = layout.vision_elsewhere() && layout.vision.process == process;
+  const bool feedback = layout.feedback_elsewhere() && layout.feedback->process == process;
+  if (!vision && !feedback) {
+    if (!o.quiet) fmt::print("process {}: no task of this scenario runs here\n", o.process);
+    return 0;
+  }
+  const auto& threads = p.processes[process].threads;
+  std::atomic<bool> never{false};
+  std::optional<HostThread<remote::HostReport>> vision_host;
+  if (vision)
+    vision_host.emplace([&](const remote::HostOptions& h,
+                            const std::atomic<bool>* stop) { return remote::run_vision_host(scenario, h, stop); },
+                        host_options(o, p, threads[layout.vision.thread], session), never);
+  if (feedback) {
+    const auto r = remote::run_feedback_host(scenario, host_options(o, p, threads[layout.feedback->thread], session));
+    print_host(o, "feedback", r,
+               fmt::format(", {} waited for the cycle's status, {} with an older one", r.status_waits, r.stale_status));
+  }
+  if (vision_host)
+    if (const auto r = vision_host->join()) print_host(o, "vision", *r, "");
+  return 0;
 }
 
 int run_realtime(const RunOptions& o) {
@@ -174,43 +232,50 @@ int run_realtime(const RunOptions& o) {
 
   if (!o.process.empty()) {  // one process, started by the link process or by hand
     const auto pi = placement::process_index(p, o.process);
-    if (pi != link_site.process) {
-      if (!layout.feedback || layout.feedback->process != pi) {
-        if (!o.quiet) fmt::print("process {}: no task of this scenario runs here\n", o.process);
-        return 0;
-      }
-      run_feedback_process(o, scenario, p, p.processes[pi].threads[layout.feedback->thread], session);
-      return 0;
-    }
+    if (pi != link_site.process) return run_hosts_process(o, scenario, p, layout, pi, session);
   }
   check_output_directory(dir);  // before anything runs
   const auto link_scheduling = scheduling(o, link_thread);
-  if (!layout.feedback_elsewhere()) {
+  if (!layout.vision_elsewhere() && !layout.feedback_elsewhere()) {
     if (o.cell.empty()) return run_in_process(o, scenario, dir, link_scheduling);
-    return run_against_cell(o, scenario, dir, o.cell, link_scheduling, std::nullopt, [] { return std::nullopt; });
+    return run_against_cell(o, scenario, dir, o.cell, link_scheduling, std::nullopt, [] { return HostReports{}; });
   }
 
-  // The feedback task away from the link thread: met over DDS, on a thread of this process or in a
-  // process of its own, started here unless this process was started by hand (--process).
-  const remote::FeedbackElsewhere elsewhere{p.dds_domain, session, std::chrono::milliseconds(10'000)};
+  // Tasks away from the link thread: met over DDS, on threads of this process or in processes of
+  // their own, started here unless this process was started by hand (--process).
+  const remote::TasksElsewhere elsewhere{p.dds_domain, session, layout.vision_elsewhere(), layout.feedback_elsewhere(),
+                                         std::chrono::milliseconds(10'000)};
+  std::atomic<bool> stop_hosts{false};
+  std::optional<HostThread<remote::HostReport>> vision_host;
+  std::optional<HostThread<remote::FeedbackHostReport>> feedback_host;
+  std::vector<std::size_t> other_processes;
+  auto host_here = [&](const placement::Site& site) {
+    if (site.process == link_site.process) return true;
+    if (std::find(other_processes.begin(), other_processes.end(), site.process) == other_processes.end())
+      other_processes.push_back(site.process);
+    return false;
+  };
+  const auto& here = p.processes[link_site.process].threads;
+  if (layout.vision_elsewhere() && host_here(layout.vision))
+    vision_host.emplace([&](const remote::HostOptions& h,
+                            const std::atomic<bool>* stop) { return remote::run_vision_host(scenario, h, stop); },
+                        host_options(o, p, here[layout.vision.thread], session), stop_hosts);
+  if (layout.feedback_elsewhere() && host_here(*layout.feedback))
+    feedback_host.emplace([&](const remote::HostOptions& h,
+                              const std::atomic<bool>* stop) { return remote::run_feedback_host(scenario, h, stop); },
+                          host_options(o, p, here[layout.feedback->thread], session), stop_hosts);
   std::vector<std::unique_ptr<ChildProcess>> children;
-  std::atomic<bool> stop_host{false};
-  std::optional<remote::FeedbackHostReport> host_report;
-  std::optional<std::thread> host_thread;
-  const auto& feedback_thread = p.processes[layout.feedback->process].threads[layout.feedback->thread];
-  if (layout.feedback->process == link_site.process) {
-    const auto s = scheduling(o, feedback_thread);
-    host_thread.emplace([&, s] {
-      host_report = remote::run_feedback_host(scenario, {p.dds_domain, session, s.fifo_priority, s.cpus}, &stop_host);
-    });
-  } else if (o.process.empty()) {
-    const auto& name = p.processes[layout.feedback->process].name;
-    children.push_back(std::make_unique<ChildProcess>(name, process_args(o, name, session), false));
-  }
-  // Without --cell, the simulated cell runs behind the links in a process of its own.
+  if (o.process.empty())
+    for (const auto pi : other_processes) {
+      const auto& name = p.processes[pi].name;
+      children.push_back(std::make_unique<ChildProcess>(name, process_args(o, name, session), false));
+    }
+  // Without --cell, the simulated cell runs behind the links in a process of its own. It stands for
+  // the robot's own controller, which no load on this host delays: above the link thread's
+  // priority, where permitted.
   std::string cell = o.cell;
   if (cell.empty()) {
-    std::vector<std::string> args{"cell", "serve", o.scenario, "--listen", "127.0.0.1:0"};
+    std::vector<std::string> args{"cell", "serve", o.scenario, "--listen", "127.0.0.1:0", "--fifo-priority", "85"};
     for (const auto& set : o.overrides) args.insert(args.end(), {"--set", set});
     children.push_back(std::make_unique<ChildProcess>("cell emulator", args, true));
     const auto port = children.back()->read_until(std::regex("listening on (127\\.0\\.0\\.1:[0-9]+)"),
@@ -218,19 +283,20 @@ int run_realtime(const RunOptions& o) {
     if (!port) throw std::runtime_error("the cell emulator did not start: " + children.back()->output());
     cell = *port;
   }
-  // After the run the children end by themselves (the cell on the controller's bye, the feedback
-  // process when the counters stop); after a failure they are given no time.
-  auto finish = [&](std::chrono::milliseconds limit) -> std::optional<remote::FeedbackHostReport> {
-    stop_host = true;
-    if (host_thread) host_thread->join();
-    host_thread.reset();
+  // After the run the hosts and the children end by themselves (the cell on the controller's bye,
+  // the hosts when their samples stop and are processed); after a failure they are given no time.
+  auto finish = [&](std::chrono::milliseconds limit) {
+    if (limit.count() == 0) stop_hosts = true;
+    HostReports reports;
+    if (vision_host) reports.vision = vision_host->join();
+    if (feedback_host) reports.feedback = feedback_host->join();
     for (auto& child : children) {
       const auto status = child->wait(limit);
       if (status != 0 && !o.quiet)
         fmt::print("  the {} process ended {}\n", child->name(),
                    status ? fmt::format("with status {}", *status) : std::string("by a signal"));
     }
-    return host_report;
+    return reports;
   };
   try {
     return run_against_cell(o, scenario, dir, cell, link_scheduling, elsewhere,

@@ -94,15 +94,18 @@ FeedbackTask make_feedback_task(const ControllerConfig& config, const plant::Joi
   return FeedbackTask(*config.feedback, *config.counter_model, *config.feedback_model, board, cycle);
 }
 
-Controller::Controller(const ControllerConfig& config, ControllerPorts ports, FeedbackSite feedback)
+Controller::Controller(const ControllerConfig& config, ControllerPorts ports, TaskSites sites)
     : config_(checked(config)),
-      vision_(config_.vision, ports.camera),
+      vision_(sites.vision == Site::here ? std::optional<VisionTask>(std::in_place, config_.vision, ports.camera)
+                                         : std::nullopt),
+      vision_site_(sites.vision == Site::elsewhere ? std::optional<Channel<VisionReport>>(std::in_place)
+                                                   : std::nullopt),
       cycle_(config_.cycle, config_.path.model->make(config_.path.settings, config_.model_timing()),
-             config_.model_timing(), ports.robot, ports.belt, vision_.reports()) {
-  slots_.push_back({&vision_, 0.0});
+             config_.model_timing(), ports.robot, ports.belt, vision_reports()) {
+  if (vision_) slots_.push_back({&*vision_, 0.0});
   slots_.push_back({&cycle_, config_.timing.sample_period});
   if (!config_.feedback) return;
-  if (feedback == FeedbackSite::elsewhere) {
+  if (sites.feedback == Site::elsewhere) {
     cycle_.attach_feedback(feedback_site_.emplace());
     return;
   }

@@ -34,6 +34,8 @@ void VisionTask::step(const Release& release) {
     }
     capture_times_[static_cast<std::size_t>(taken_)] = now;
     report_.frames_taken = ++taken_;
+    report_.frames_needed = analysis_->frames;
+    if (taken_ < analysis_->frames) reports_.publish(report_, now);
     if (taken_ == analysis_->frames) {
       double done = 0.0;
       for (std::size_t i = 0; i < static_cast<std::size_t>(taken_); ++i)

@@ -123,10 +123,10 @@ Layout resolve(const Placement& placement, const control::ControllerConfig& cont
     layout.vision = *wanted[0].site;
     layout.cycle = *wanted[1].site;
     if (wanted[2].present) layout.feedback = wanted[2].site;
-    if (!(layout.vision == layout.cycle))
+    if (layout.vision_elsewhere() && layout.feedback_elsewhere() && layout.vision == *layout.feedback)
       fail(wanted[0].line, fmt::format("process[{}].thread[{}].tasks", layout.vision.process, layout.vision.thread),
-           "task \"vision\" must run on the thread of \"cycle\": the camera's frames and the detector arrive on the "
-           "sensor link, which that thread holds (docs/runtime.md)");
+           "tasks \"vision\" and \"feedback\" away from the thread of \"cycle\" need a thread each: each is "
+           "released by its own samples from the link thread (docs/runtime.md)");
   }
   if (!issues.empty()) throw config::Error(std::move(issues));
   return layout;

@@ -7,11 +7,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "host_loop.hpp"
+#include "workcell/control/camera_sample.hpp"
 #include "workcell/control/controller.hpp"
 #include "workcell/dds/channel_transport.hpp"
 #include "workcell/link/session.hpp"
 #include "workcell/remote/cell_link.hpp"
-#include "workcell/remote/feedback_host.hpp"
 #include "workcell/runtime/realtime.hpp"
 #include "workcell/runtime/statistics.hpp"
 #include "workcell/sim/recorder.hpp"
@@ -20,7 +21,8 @@ namespace workcell::remote {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
+using detail::ns;
 
 link::RobotConfig connect(link::Session& session, std::chrono::milliseconds limit) {
   const auto until = Clock::now() + limit;
@@ -37,43 +39,46 @@ link::RobotConfig connect(link::Session& session, std::chrono::milliseconds limi
   throw std::runtime_error("the cell did not answer (no robot configuration) within the connect timeout");
 }
 
-std::chrono::nanoseconds ns(double seconds) { return std::chrono::nanoseconds(std::llround(seconds * 1e9)); }
+// Until every endpoint has matched its peer; throws std::runtime_error after `limit`.
+template <class Matched>
+void await_match(const char* task, const dds::Participant& participant, std::chrono::milliseconds limit,
+                 Matched matched) {
+  const auto until = Clock::now() + limit;
+  while (!matched()) {
+    if (Clock::now() > until)
+      throw std::runtime_error(
+          fmt::format("the {} task's thread or process did not meet this one on DDS domain {} within {} ms", task,
+                      participant.domain_id(), limit.count()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 // The link thread's end of a feedback task elsewhere (feedback_host.hpp): it publishes the cycle's
 // status every sample and the counters at the task's releases, and reads the task's results.
 class RemoteFeedback {
  public:
-  RemoteFeedback(const sim::Scenario& s, const FeedbackElsewhere& o, int lost_after, Clock::duration lost_min)
-      : lost_after_(lost_after),
-        lost_min_(lost_min),
-        participant_(o.dds_domain),
-        topics_(feedback_topics(o.session)),
+  RemoteFeedback(const dds::Participant& participant, const sim::Scenario& s, const SessionTopics& topics,
+                 detail::Silence silence)
+      : silence_(silence),
+        participant_(participant),
         period_(s.controller.feedback->sample_period),
         record_wait_(ns(s.controller.timing.sample_period / 2)),
         status_(std::make_unique<dds::PublishedSlot<control::CycleStatus>>(
-            participant_, topics_.status, dds::status_qos(ns(s.controller.timing.sample_period)))),
+            participant, topics.status, dds::status_qos(ns(s.controller.timing.sample_period)))),
         results_(std::make_unique<dds::ChannelTransport<control::FeedbackSample>>(
-            participant_, topics_.results, dds::feedback_qos(ns(period_)), dds::End::reader)),
+            participant, topics.results, dds::feedback_qos(ns(period_)), dds::End::reader)),
         status_slot_(status_.get()),
         results_reader_(results_.get()) {
     auto counters = std::make_unique<dds::ChannelTransport<control::CounterSample>>(
-        participant_, topics_.counters, dds::counters_qos(ns(period_)), dds::End::writer);
+        participant, topics.counters, dds::counters_qos(ns(period_)), dds::End::writer);
     counters_writer_ = counters.get();
     counters_.use(std::move(counters));
   }
 
-  // Until the feedback task's end has matched every channel; throws std::runtime_error after `limit`.
   void join(std::chrono::milliseconds limit) const {
-    const auto until = Clock::now() + limit;
-    while (status_slot_->writer().matched() == 0 || counters_writer_->matched() == 0 ||
-           results_reader_->matched() == 0) {
-      if (Clock::now() > until)
-        throw std::runtime_error(fmt::format(
-            "the feedback task's thread or process did not meet this one on DDS domain {} within {} ms (topics {}, "
-            "{}, {})",
-            participant_.domain_id(), limit.count(), topics_.status, topics_.counters, topics_.results));
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    await_match("feedback", participant_, limit, [&] {
+      return status_slot_->writer().matched() > 0 && counters_writer_->matched() > 0 && results_reader_->matched() > 0;
+    });
   }
   // Hands the channels to the controller, before its first release.
   void wire(control::Controller& controller) {
@@ -102,34 +107,26 @@ class RemoteFeedback {
     for (;;) {
       while (results_reader_->read_next(r, 0)) {
         ++report_.results;
-        unanswered_ = 0;  // late or not, it answers
-        last_answer_ = Clock::now();
+        silence_.answered();  // late or not, it answers
         if (r.sequence >= static_cast<std::uint64_t>(release)) return;
       }
       const auto left = until - Clock::now();
       if (left <= Clock::duration::zero() || !results_reader_->wait(left)) break;
     }
     ++report_.late_results;
-    ++unanswered_;
+    silence_.missed();
   }
-  // No result at all, late or not, for lost_after releases in a row and the link's loss time (the
-  // rule of a lost link): the task's thread or process is gone or stalled, and the path task would
-  // go on with a stale correction.
+  // The task's thread or process is gone or stalled, and the path task would go on with a stale
+  // correction.
   std::optional<std::string> lost() const {
-    if (unanswered_ < lost_after_ || Clock::now() - last_answer_ < lost_min_) return std::nullopt;
-    return fmt::format("feedback lost: no result from the feedback task for {} releases", lost_after_);
+    if (!silence_.lost()) return std::nullopt;
+    return fmt::format("feedback lost: no result from the feedback task for {} releases", silence_.after());
   }
-  FeedbackLink report() const {
-    FeedbackLink out = report_;
-    return out;
-  }
+  const FeedbackLink& report() const { return report_; }
 
  private:
-  int lost_after_;
-  Clock::duration lost_min_;
-  Clock::time_point last_answer_ = Clock::now();
-  dds::Participant participant_;
-  FeedbackTopics topics_;
+  detail::Silence silence_;
+  const dds::Participant& participant_;
   double period_;
   // At most half a robot period, whatever the feedback task's: the next robot state must find the
   // thread free.
@@ -143,37 +140,162 @@ class RemoteFeedback {
   std::optional<control::CounterSample> pending_;
   double pending_time_ = 0.0;
   FeedbackLink report_;
-  int unanswered_ = 0;
+};
+
+// The vision reports of a task elsewhere, as the cycle task reads them: the report in the newest
+// progress message received. The task writes them where it runs, never here.
+class ReportsFromHost final : public control::Transport<control::VisionReport> {
+ public:
+  ReportsFromHost(const dds::Participant& participant, const std::string& topic, const dds::ChannelQos& qos)
+      : progress_(participant, topic, qos, dds::End::reader) {}
+  void write(const control::Stamped<control::VisionReport>&) override {
+    throw std::logic_error("the vision task elsewhere writes its reports where it runs");
+  }
+  bool read_latest(control::Stamped<control::VisionReport>& out) const override {
+    drain();
+    if (!newest_.report) return false;
+    out = *newest_.report;
+    return true;
+  }
+  bool read_next(control::Stamped<control::VisionReport>& out, std::uint64_t after) override {
+    drain();
+    if (!newest_.report || newest_.report->sequence <= after) return false;
+    out = *newest_.report;
+    return true;
+  }
+  // The camera sample the task has processed last, of what has arrived.
+  std::uint64_t through_sample() const {
+    drain();
+    return newest_.through_sample;
+  }
+  bool wait(std::chrono::nanoseconds timeout) const { return progress_.wait(timeout); }
+  std::uint32_t matched() const { return progress_.matched(); }
+
+ private:
+  // Reading is taking from the DDS reader's cache, also for the const reads of the record.
+  void drain() const {
+    control::Stamped<control::VisionProgress> p;
+    while (progress_.read_next(p, 0))
+      if (p.value.through_sample >= newest_.through_sample) newest_ = p.value;
+  }
+  mutable dds::ChannelTransport<control::VisionProgress> progress_;
+  mutable control::VisionProgress newest_;
+};
+
+// The link thread's end of a vision task elsewhere (vision_host.hpp): it publishes the camera port
+// at every sensor state. While a part is being imaged or analysed it waits for the task's answers
+// where they matter, so that the cycle task and the record see what simulate's would: at each
+// sample until the part's first frame is taken (the record notes the part's pose then), and before
+// each release of the cycle task. In between, the samples flow without waiting.
+class RemoteVision {
+ public:
+  RemoteVision(const dds::Participant& participant, const sim::Scenario& s, const SessionTopics& topics,
+               detail::Silence silence)
+      : silence_(silence),
+        participant_(participant),
+        answer_wait_(ns(s.controller.timing.sample_period / 4)),
+        reports_(
+            std::make_unique<ReportsFromHost>(participant, topics.vision, dds::vision_qos(ns(s.simulation.fine_step)))),
+        reports_reader_(reports_.get()),
+        samples_(participant, topics.camera, dds::camera_qos(ns(s.simulation.fine_step)), dds::End::writer) {}
+
+  void join(std::chrono::milliseconds limit) const {
+    await_match("vision", participant_, limit,
+                [&] { return samples_.matched() > 0 && reports_reader_->matched() > 0; });
+  }
+  void wire(control::Controller& controller) { controller.vision_input()->use(std::move(reports_)); }
+
+  // The camera port now, at a sensor state of time t. A new detection comes with the camera
+  // station's analysis of its part, which arrived before it.
+  void sample(double t, CellLink& cell) {
+    control::CameraSample sample{cell.counts(), cell.resolution(), cell.detection(), std::nullopt};
+    if (sample.detection) {
+      sample.analysis = cell.take_first_frame();
+      busy_ = true;
+      imaging_ = false;
+    }
+    samples_.write({sample, t, ++sequence_});
+    ++report_.samples_sent;
+    if (busy_ && !imaging_) await();
+  }
+  // Before the cycle task's release.
+  void before_cycle() {
+    if (busy_) await();
+  }
+  std::optional<std::string> lost() const {
+    if (!silence_.lost()) return std::nullopt;
+    return fmt::format("vision lost: no answer from the vision task for {} camera samples", silence_.after());
+  }
+  const VisionLink& report() const { return report_; }
+
+ private:
+  // For the answer to the sample sent last.
+  void await() {
+    ++report_.awaited;
+    const auto until = Clock::now() + answer_wait_;
+    while (reports_reader_->through_sample() < sequence_) {
+      const auto left = until - Clock::now();
+      if (left <= Clock::duration::zero() || !reports_reader_->wait(left)) {
+        ++report_.late;
+        silence_.missed();
+        return;
+      }
+    }
+    silence_.answered();
+    control::Stamped<control::VisionReport> r;
+    if (!reports_reader_->read_latest(r)) return;
+    using Stage = control::VisionReport::Stage;
+    imaging_ = r.value.frames_taken > 0;
+    if (r.value.stage == Stage::analysed || r.value.stage == Stage::refused) busy_ = false;
+  }
+
+  detail::Silence silence_;
+  const dds::Participant& participant_;
+  // A quarter of a robot period: the robot state that follows must find the thread free.
+  std::chrono::nanoseconds answer_wait_;
+  std::unique_ptr<ReportsFromHost> reports_;
+  const ReportsFromHost* reports_reader_;
+  dds::ChannelTransport<control::CameraSample> samples_;
+  std::uint64_t sequence_ = 0;
+  bool busy_ = false;     // a part is between its detection and its final report
+  bool imaging_ = false;  // its first frame is taken
+  VisionLink report_;
 };
 
 // The controller's tasks, released by the cell's packets in the order the simulator releases them;
-// a feedback task elsewhere is released by the counters sent to it.
+// a task elsewhere is released by what is sent to it.
 class Releases {
  public:
-  Releases(const control::Controller& controller, double sample_period, RemoteFeedback* remote,
-           const plant::JointEncoderBoard& board)
-      : remote_(remote), board_(board) {
-    const auto slots = controller.tasks();
-    vision_ = slots[0].task;
-    cycle_ = slots[1].task;
-    if (slots.size() > 2) feedback_ = slots[2].task;
+  Releases(const control::Controller& controller, double sample_period, RemoteVision* vision, RemoteFeedback* feedback,
+           CellLink& cell)
+      : remote_vision_(vision), remote_feedback_(feedback), cell_(cell) {
+    for (const auto& slot : controller.tasks()) {
+      if (slot.task->name() == "vision") vision_ = slot.task;
+      if (slot.task->name() == "cycle") cycle_ = slot.task;
+      if (slot.task->name() == "feedback") feedback_ = slot.task;
+    }
     if (const auto& f = controller.config().feedback)
       feedback_every_ = std::max<std::int64_t>(1, std::llround(f->sample_period / sample_period));
   }
-  void sensor(double t) { vision_->step({vision_index_++, t, t}); }
+  void sensor(double t) {
+    if (vision_) vision_->step({vision_index_++, t, t});
+    if (remote_vision_) remote_vision_->sample(t, cell_);
+  }
   void robot(double t) {
+    if (remote_vision_) remote_vision_->before_cycle();
     cycle_->step({cycle_index_, t, t});
     if (cycle_index_ % feedback_every_ == 0) {
       const std::int64_t release = cycle_index_ / feedback_every_;
       if (feedback_) feedback_->step({release, t, t});
-      if (remote_) remote_->release(release, board_, t);
+      if (remote_feedback_) remote_feedback_->release(release, cell_, t);
     }
     ++cycle_index_;
   }
 
  private:
-  RemoteFeedback* remote_;
-  const plant::JointEncoderBoard& board_;
+  RemoteVision* remote_vision_;
+  RemoteFeedback* remote_feedback_;
+  CellLink& cell_;
   control::Task* vision_ = nullptr;
   control::Task* cycle_ = nullptr;
   control::Task* feedback_ = nullptr;
@@ -235,13 +357,20 @@ class Chaos {
 
 RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options) {
   if (auto issues = sim::validate(s); !issues.empty()) throw config::Error(std::move(issues));
-  // A feedback task elsewhere meets this thread before the cell is called: once the robot streams,
-  // every period needs its command.
+  // Tasks elsewhere meet this thread before the cell is called: once the robot streams, every
+  // period needs its command.
+  std::optional<dds::Participant> participant;
+  std::optional<RemoteVision> remote_vision;
   std::optional<RemoteFeedback> remote_feedback;
-  if (options.feedback_elsewhere && s.controller.feedback) {
-    remote_feedback.emplace(s, *options.feedback_elsewhere, options.link_loss_periods,
-                            std::chrono::duration_cast<Clock::duration>(options.link_loss_min));
-    remote_feedback->join(options.feedback_elsewhere->join_timeout);
+  if (const auto& e = options.elsewhere; e && (e->vision || (e->feedback && s.controller.feedback))) {
+    participant.emplace(e->dds_domain);
+    const auto topics = session_topics(e->session);
+    const detail::Silence silence(options.link_loss_periods,
+                                  std::chrono::duration_cast<Clock::duration>(options.link_loss_min));
+    if (e->vision) remote_vision.emplace(*participant, s, topics, silence);
+    if (e->feedback && s.controller.feedback) remote_feedback.emplace(*participant, s, topics, silence);
+    if (remote_vision) remote_vision->join(e->join_timeout);
+    if (remote_feedback) remote_feedback->join(e->join_timeout);
   }
   RemoteRun out;
   if (options.fifo_priority)
@@ -251,15 +380,19 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   link::UdpEndpoint endpoint({0});
   link::Session session(endpoint, options.cell);
   CellLink cell(connect(session, options.connect_timeout));
-  control::Controller controller(s.controller, cell.ports(),
-                                 remote_feedback ? control::FeedbackSite::elsewhere : control::FeedbackSite::here);
+  using control::Site;
+  control::Controller controller(
+      s.controller, cell.ports(),
+      {remote_vision ? Site::elsewhere : Site::here, remote_feedback ? Site::elsewhere : Site::here});
+  if (remote_vision) remote_vision->wire(controller);
   if (remote_feedback) remote_feedback->wire(controller);
   const double tau_s = s.controller.timing.sample_period;
   const auto substeps = std::max<std::int64_t>(1, std::llround(tau_s / s.simulation.fine_step));
   const auto& robot = s.plant.motion_controller;
   sim::Recorder recorder(s, controller, {}, robot.preparatory_delay + robot.sample_period,
                          tau_s / static_cast<double>(substeps));
-  Releases releases(controller, tau_s, remote_feedback ? &*remote_feedback : nullptr, cell);
+  Releases releases(controller, tau_s, remote_vision ? &*remote_vision : nullptr,
+                    remote_feedback ? &*remote_feedback : nullptr, cell);
   Chaos chaos(endpoint, options.cell, options.chaos_packets);
 
   runtime::Series state_to_command(runtime::HistogramLayout{});  // recorded and read on this thread
@@ -295,6 +428,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             cell.update(m);
             const double t = cell.seconds(m.sample_time_ns);
             releases.sensor(t);
+            if (remote_vision && (out.link_lost = remote_vision->lost())) running = false;
             has_pending_step = true;
             pending_step_time = t;
             pending_truth = cell.truth();
@@ -336,6 +470,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   out.chaos_packets = chaos.sent();
   out.resent_commands = cell.resent_commands();
   if (remote_feedback) out.feedback = remote_feedback->report();
+  if (remote_vision) out.vision = remote_vision->report();
   const auto preset = cell.preset_angles();
   const bool counters = s.plant.arm.has_joints() && s.controller.counter_model && s.controller.counter_model->encoders;
   sim::PlantDetails details{cell.refusal_detail(), cell.faulted() ? "the robot reported a fault" : ""};

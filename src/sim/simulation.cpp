@@ -133,7 +133,8 @@ Recorder::Recorder(const Scenario& s, const control::Controller& controller, std
 
 void Recorder::fine_step(double t, const PlantTruth& truth) {
   auto& sum = result_.summary;
-  if (controller_.vision().frames() > 0 && !capture_seen_) {
+  const auto vision = controller_.vision_reports().latest();
+  if (vision && vision->value.frames_taken > 0 && !capture_seen_) {
     capture_seen_ = true;
     sum.true_target_at_capture = truth.part_target;
   }
@@ -200,7 +201,7 @@ RunResult Recorder::finish(const PlantDetails& details, const std::optional<robo
   sum.model_parameters = cycle.model().parameters();
   sum.settling_time = s.output.settling_time;
   sum.fine_step = dt_;
-  sum.frames = controller_.vision().frames();
+  if (const auto vision = controller_.vision_reports().latest()) sum.frames = vision->value.frames_needed;
   const auto& camera = s.plant.camera;
   sum.frame_time_left = s.plant.conveyor.nominal_speed > 0
                             ? camera.frame_length / s.plant.conveyor.nominal_speed - camera.transfer_overhead

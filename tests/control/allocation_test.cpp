@@ -168,7 +168,7 @@ TEST(PeriodicPath, NoAllocationWithFakePorts) {
   EXPECT_FALSE(controller.cycle().events().fault);
   EXPECT_GT(feedback_active, 50);
   EXPECT_EQ(camera.first_frames, 1);
-  EXPECT_EQ(controller.vision().frames(), 3);
+  EXPECT_EQ(controller.vision()->frames(), 3);
 
   EXPECT_GT(stats[1].releases, 300);
   EXPECT_EQ(stats[1].allocating, 0) << "cycle: " << describe(stats[1]);
@@ -184,15 +184,15 @@ class AllocationObserver final : public sim::ExecutiveObserver {
  public:
   explicit AllocationObserver(const control::Controller& c) : controller_(c) {}
   void before(const control::Task&, const control::Release&) override {
-    frames_before_ = controller_.vision().frames();
+    frames_before_ = controller_.vision()->frames();
     counting_.emplace();
   }
   void after(const control::Task& task, const control::Release& release) override {
     const std::int64_t n = counting_->count();
     counting_.reset();
-    if (&task == &controller_.vision()) {
+    if (&task == controller_.vision()) {
       // The first frame's release: the part's analysis, once per part (excepted).
-      vision.record(release.index, n, frames_before_ == 0 && controller_.vision().frames() > 0);
+      vision.record(release.index, n, frames_before_ == 0 && controller_.vision()->frames() > 0);
     } else if (&task == &controller_.cycle()) {
       cycle.record(release.index, n, false);
     } else if (&task == controller_.feedback()) {

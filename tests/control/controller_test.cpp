@@ -124,7 +124,7 @@ TEST(Controller, TasksInDataFlowOrderWithTheirPeriods) {
     const control::Controller c(control::ControllerConfig{}, ports.get(false));
     const auto tasks = c.tasks();
     ASSERT_EQ(tasks.size(), 2u);
-    EXPECT_EQ(tasks[0].task, &c.vision());
+    EXPECT_EQ(tasks[0].task, c.vision());
     EXPECT_EQ(tasks[0].task->name(), "vision");
     EXPECT_EQ(tasks[0].period, 0.0);  // follows the belt: every executive step
     EXPECT_EQ(tasks[1].task, &c.cycle());
@@ -195,7 +195,7 @@ TEST(Controller, TasksTalkToTheGivenPorts) {
   ports.camera.analysis.processing = {0.03};
   vision.step({0, 0.05, 0.05});
   EXPECT_EQ(ports.camera.first_frames, 1);
-  EXPECT_EQ(c.vision().frames(), 1);
+  EXPECT_EQ(c.vision()->frames(), 1);
   cycle.step({2, 0.0576, 0.0576});
   // The one frame is in: the newest report (latest-value channel) says acquired.
   EXPECT_EQ(c.cycle().phase(), control::CyclePhase::analyse);
@@ -211,7 +211,7 @@ TEST(Controller, TasksTalkToTheGivenPorts) {
 
 TEST(Controller, AFeedbackTaskElsewhereIsNotBuiltAndItsResultsComeThroughTheInput) {
   Ports ports;
-  control::Controller c(with_feedback(), ports.get(false), control::FeedbackSite::elsewhere);  // no board here
+  control::Controller c(with_feedback(), ports.get(false), {.feedback = control::Site::elsewhere});  // no board here
   EXPECT_EQ(c.tasks().size(), 2u);
   EXPECT_EQ(c.feedback(), nullptr);
   ASSERT_NE(c.feedback_input(), nullptr);
@@ -230,9 +230,33 @@ TEST(Controller, AFeedbackTaskElsewhereIsNotBuiltAndItsResultsComeThroughTheInpu
   EXPECT_THROW(control::make_feedback_task(control::ControllerConfig{}, ports.board, c.cycle().status()),
                std::invalid_argument);
   // Here, without the loop, there is no input to wire.
-  control::Controller plain(control::ControllerConfig{}, ports.get(false), control::FeedbackSite::elsewhere);
+  control::Controller plain(control::ControllerConfig{}, ports.get(false), {.feedback = control::Site::elsewhere});
   EXPECT_EQ(plain.feedback_input(), nullptr);
   EXPECT_EQ(plain.feedback_results(), nullptr);
+}
+
+TEST(Controller, AVisionTaskElsewhereIsNotBuiltAndItsReportsComeThroughTheInput) {
+  Ports ports;
+  control::Controller c(control::ControllerConfig{}, ports.get(false), {.vision = control::Site::elsewhere});
+  ASSERT_EQ(c.tasks().size(), 1u);
+  EXPECT_EQ(c.tasks()[0].task->name(), "cycle");
+  EXPECT_EQ(c.vision(), nullptr);
+  ASSERT_NE(c.vision_input(), nullptr);
+  EXPECT_EQ(&c.vision_reports(), c.vision_input());
+  // The cycle task hears of a detection by the task elsewhere as by its own.
+  control::Task& cycle = *c.tasks()[0].task;
+  cycle.step({0, 0.0, 0.0});
+  EXPECT_EQ(c.cycle().phase(), control::CyclePhase::idle);
+  control::VisionReport detected;
+  detected.detect_time = 0.01;
+  c.vision_input()->publish(detected, 0.01);
+  cycle.step({1, 0.0288, 0.0288});
+  EXPECT_EQ(c.cycle().phase(), control::CyclePhase::acquire);
+  EXPECT_EQ(ports.camera.first_frames, 0);  // nothing here reads the camera
+
+  control::Controller here(control::ControllerConfig{}, ports.get(false));
+  EXPECT_EQ(here.vision_input(), nullptr);
+  EXPECT_EQ(&here.vision_reports(), &here.vision()->reports());
 }
 
 }  // namespace

@@ -92,3 +92,78 @@ TEST(DdsMessages, CounterSampleSurvivesTheRoundTripAndANegativeReleaseIsRefused)
   EXPECT_FALSE(dds::from_message(m, back));
   EXPECT_EQ(back.value.release, 12);  // unchanged
 }
+
+TEST(DdsMessages, CameraSampleCarriesTheDetectionAndTheAnalysisOnlyWhenThere) {
+  Stamped<control::CameraSample> s;
+  s.value.belt_counts = 123456;
+  s.value.resolution = 1e-4;
+  s.value.detection = plant::CameraPort::DetectorEvent{1.234, 0.5};
+  auto& a = s.value.analysis.emplace();
+  a.found = true;
+  a.position = Vec3(0.1, 0.02, -0.2);
+  a.theta = 0.7;
+  a.identity = plant::PartName::of("bracket");
+  a.frames = 3;
+  a.processing = {0.01, 0.02, 0.03};
+  a.matching = 0.05;
+  s.time = 1.25;
+  s.sequence = 9;
+  auto m = dds::to_message(s);
+  Stamped<control::CameraSample> back;
+  ASSERT_TRUE(dds::from_message(m, back));
+  EXPECT_EQ(back.sequence, 9u);
+  EXPECT_EQ(back.value.belt_counts, 123456);
+  ASSERT_TRUE(back.value.detection);
+  EXPECT_EQ(back.value.detection->belt_position, 0.5);
+  ASSERT_TRUE(back.value.analysis);
+  EXPECT_EQ(back.value.analysis->identity.view(), "bracket");
+  EXPECT_EQ(back.value.analysis->position, Vec3(0.1, 0.02, -0.2));
+  EXPECT_EQ(back.value.analysis->processing, (std::vector<double>{0.01, 0.02, 0.03}));
+  EXPECT_EQ(back.value.analysis->matching, 0.05);
+
+  // Neither in the next sample: both cleared.
+  s.value.detection.reset();
+  s.value.analysis.reset();
+  ASSERT_TRUE(dds::from_message(dds::to_message(s), back));
+  EXPECT_FALSE(back.value.detection);
+  EXPECT_FALSE(back.value.analysis);
+
+  // A frame count no part has is refused, and nothing changes.
+  m.analysis.frames = 65;
+  back.sequence = 99;
+  EXPECT_FALSE(dds::from_message(m, back));
+  EXPECT_EQ(back.sequence, 99u);
+}
+
+TEST(DdsMessages, VisionProgressCarriesTheReportAndTheSampleItAnswers) {
+  Stamped<control::VisionProgress> s;
+  s.value.through_sample = 41;
+  s.sequence = 41;
+  Stamped<control::VisionProgress> back;
+  ASSERT_TRUE(dds::from_message(dds::to_message(s), back));
+  EXPECT_EQ(back.value.through_sample, 41u);
+  EXPECT_FALSE(back.value.report);  // none yet
+
+  control::VisionReport r;
+  r.stage = control::VisionReport::Stage::analysed;
+  r.detect_time = 1.5;
+  r.frames_taken = r.frames_needed = 3;
+  r.observation =
+      control::Observation{Vec3(0.3, 0.01, -0.2), 777, 1.6, 0.25, 3.14159, plant::PartName::of("disc"), 0.9, 3};
+  s.value.report = Stamped<control::VisionReport>{r, 2.5, 4};
+  auto m = dds::to_message(s);
+  ASSERT_TRUE(dds::from_message(m, back));
+  ASSERT_TRUE(back.value.report);
+  EXPECT_EQ(back.value.report->sequence, 4u);
+  EXPECT_EQ(back.value.report->time, 2.5);
+  const auto& v = back.value.report->value;
+  EXPECT_EQ(v.stage, control::VisionReport::Stage::analysed);
+  EXPECT_EQ(v.frames_needed, 3);
+  ASSERT_TRUE(v.observation);
+  EXPECT_EQ(v.observation->belt_counts, 777);
+  EXPECT_EQ(v.observation->identity.view(), "disc");
+  EXPECT_EQ(v.observation->position, Vec3(0.3, 0.01, -0.2));
+
+  m.stage = 4;  // after refused
+  EXPECT_FALSE(dds::from_message(m, back));
+}

@@ -141,13 +141,24 @@ TEST(Placement, ResolveRefusesWhatCannotRun) {
   EXPECT_NE(e.find("p.toml:6: process[0].thread[0].period_ms: 4 ms is not the period of task \"cycle\" (28.8 ms"),
             std::string::npos)
       << e;
-  // Vision away from the sensor link.
-  e = refused((std::string(head) + "tasks = [\"cycle\", \"feedback\"]\n[[process.thread]]\nname = \"v\"\n"
-                                   "tasks = [\"vision\"]\n")
+  // Vision and feedback away from the link thread, on one thread.
+  e = refused((std::string(head) + "tasks = [\"cycle\"]\n[[process.thread]]\nname = \"v\"\n"
+                                   "tasks = [\"vision\", \"feedback\"]\n")
                   .c_str());
-  EXPECT_NE(e.find("process[0].thread[1].tasks: task \"vision\" must run on the thread of \"cycle\""),
+  EXPECT_NE(e.find("p.toml:8: process[0].thread[1].tasks: tasks \"vision\" and \"feedback\" away from the thread of "
+                   "\"cycle\" need a thread each"),
             std::string::npos)
       << e;
+  // On a thread each, they may.
+  const auto layout = resolve(parse((std::string(head) + "tasks = [\"cycle\"]\n[[process.thread]]\nname = \"v\"\n"
+                                                         "tasks = [\"vision\"]\n[[process.thread]]\nname = \"f\"\n"
+                                                         "tasks = [\"feedback\"]\n")
+                                        .c_str(),
+                                    "p.toml"),
+                              cfg);
+  EXPECT_TRUE(layout.vision_elsewhere());
+  EXPECT_TRUE(layout.feedback_elsewhere());
+  EXPECT_EQ(layout.vision, (Site{0, 1}));
 }
 
 }  // namespace

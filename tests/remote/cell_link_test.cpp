@@ -158,6 +158,48 @@ TEST_F(CellLink, WithoutACellTheRunStartsTheEmulatorAndRunsTheFeedbackOnAThreadO
   EXPECT_EQ(host["execution"]["count"], host["releases"]);
 }
 
+TEST_F(CellLink, TheThesisPlacementRunsVisionAndFeedbackInProcessesOfTheirOwnAsTheSimulatorDoes) {
+  const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto cell = serve(kFeedback);
+  // Image analysis on the host, the path with the link, the feedback loop apart (fig. 3.13): the
+  // only change from the two-process test is the placement file.
+  auto ctl = controller(kFeedback, cell, {"--placement", WORKCELL_SOURCE_DIR "/placement/thesis.toml"});
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
+  EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
+  const auto a = json(dir_ / "sim/summary.json");
+  const auto b = json(dir_ / "run/summary.json");
+  expect_same_synchronisation(a["sync_error_mm"], b["sync_error_mm"]);
+  EXPECT_EQ(b["status"], "ok") << b.dump();
+  // What vision saw, and when the cycle heard of it, as in simulate.
+  for (const char* k : {"observation", "camera", "detect_time_s", "observation_time_s", "interception"})
+    EXPECT_EQ(b[k], a[k]) << k;
+  const auto rt = json(dir_ / "run/runtime.json");
+  const auto& v = rt["vision_elsewhere"];
+  ASSERT_TRUE(v.is_object()) << rt.dump();
+  EXPECT_GT(v["samples_sent"].get<int>(), 10 * rt["robot_states"].get<int>());  // every sensor state
+  EXPECT_GT(v["awaited"].get<int>(), 0);
+  EXPECT_EQ(rt["feedback_elsewhere"]["counters_sent"], rt["robot_states"]);
+}
+
+TEST_F(CellLink, WithoutACellTheRunStartsTheEmulatorAndRunsTheVisionOnAThreadOfItsOwn) {
+  const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto r =
+      run("run " + kFeedback + " --quiet --placement " WORKCELL_SOURCE_DIR "/placement/vision-thread.toml --out " +
+          (dir_ / "run").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = json(dir_ / "sim/summary.json");
+  const auto b = json(dir_ / "run/summary.json");
+  expect_same_synchronisation(a["sync_error_mm"], b["sync_error_mm"]);
+  EXPECT_EQ(b["observation"], a["observation"]);
+  const auto rt = json(dir_ / "run/runtime.json");
+  const auto& host = rt["vision_elsewhere"]["host"];
+  ASSERT_TRUE(host.is_object()) << rt.dump();
+  EXPECT_EQ(host["releases"], rt["vision_elsewhere"]["samples_sent"]);  // each sample released the task once
+  EXPECT_EQ(host["execution"]["count"], host["releases"]);
+}
+
 TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheFeedbackProcessIsKilled) {
   const auto cell = serve(kFeedback);
   // Both processes started by hand, as on two machines: they meet on the session's topics.

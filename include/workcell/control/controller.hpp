@@ -49,10 +49,15 @@ struct ControllerPorts {
   const plant::JointEncoderBoard* encoders = nullptr;  // needed by the feedback loop
 };
 
-// Where the feedback task runs. Elsewhere (another thread or process, placement/): this controller
-// does not build it; the path task reads its results from feedback_input(), whose transport the
-// caller wires (dds/), and the caller publishes the cycle's status and the counters to it.
-enum class FeedbackSite { here, elsewhere };
+// Where a task runs. Elsewhere (another thread or process, placement/): this controller does not
+// build it; the tasks here read its results from an input channel (vision_input(),
+// feedback_input()), whose transport the caller wires (dds/), and the caller feeds it what it reads
+// (the camera samples; the cycle's status and the counters).
+enum class Site { here, elsewhere };
+struct TaskSites {
+  Site vision = Site::here;
+  Site feedback = Site::here;
+};
 
 // The feedback task of a controller configuration, for whatever runs it: the Controller, or a
 // process of its own (remote/feedback_host). Throws std::invalid_argument without the loop.
@@ -63,16 +68,22 @@ class Controller {
  public:
   // Throws config::Error with validate()'s issues, and std::invalid_argument when the feedback
   // loop runs here and has no encoder board.
-  Controller(const ControllerConfig& config, ControllerPorts ports, FeedbackSite feedback = FeedbackSite::here);
+  Controller(const ControllerConfig& config, ControllerPorts ports, TaskSites sites = {});
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
 
-  // The tasks in data-flow order, with their periods.
+  // The tasks that run here, in data-flow order, with their periods.
   std::span<const TaskSlot> tasks() const { return slots_; }
   const ControllerConfig& config() const { return config_; }
-  const VisionTask& vision() const { return vision_; }
+  // Null when the task runs elsewhere (or, for feedback, when there is no loop).
+  const VisionTask* vision() const { return vision_ ? &*vision_ : nullptr; }
   const CycleTask& cycle() const { return cycle_; }
   const FeedbackTask* feedback() const { return feedback_ ? &*feedback_ : nullptr; }
+  // The vision reports the cycle task reads: the task's own here, vision_input() elsewhere.
+  const Channel<VisionReport>& vision_reports() const { return vision_ ? vision_->reports() : *vision_site_; }
+  // The channel the cycle task reads the reports of a vision task elsewhere from; null unless the
+  // vision site is elsewhere.
+  Channel<VisionReport>* vision_input() { return vision_site_ ? &*vision_site_ : nullptr; }
   // The feedback results the path task uses: the task's output here, feedback_input() elsewhere;
   // null without the loop.
   const Channel<FeedbackSample>* feedback_results() const;
@@ -84,10 +95,11 @@ class Controller {
 
  private:
   ControllerConfig config_;
-  VisionTask vision_;
+  std::optional<VisionTask> vision_;
+  std::optional<Channel<VisionReport>> vision_site_;  // Site::elsewhere
   CycleTask cycle_;
   std::optional<FeedbackTask> feedback_;
-  std::optional<Channel<FeedbackSample>> feedback_site_;  // FeedbackSite::elsewhere
+  std::optional<Channel<FeedbackSample>> feedback_site_;  // Site::elsewhere
   std::vector<TaskSlot> slots_;
 };
 

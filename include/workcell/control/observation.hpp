@@ -22,13 +22,15 @@ struct Observation {
   int frames = 1;                // camera frames the image was assembled from
 };
 
-// Progress of the vision task for the current part, published as it happens.
+// Progress of the vision task for the current part, published as it happens: the detection, each
+// frame taken, and the end (analysed or refused).
 struct VisionReport {
   enum class Stage { detected, acquired, analysed, refused };
   Stage stage = Stage::detected;
   double detect_time = 0.0;  // s, when the detector fired
   int frames_taken = 0;
-  std::optional<Observation> observation;                          // Stage::analysed
+  int frames_needed = 0;                   // frames the part needs, known once the first is taken
+  std::optional<Observation> observation;  // Stage::analysed
   vision::RefusalReason refusal = vision::RefusalReason::no_part;  // Stage::refused
 };
 

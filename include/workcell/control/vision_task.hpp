@@ -25,7 +25,7 @@ class VisionTask final : public Task {
   std::string_view name() const override { return "vision"; }
   void step(const Release& release) override;
   const Channel<VisionReport>& reports() const { return reports_; }
-  int frames() const { return analysis_ ? analysis_->frames : 0; }
+  int frames() const { return report_.frames_needed; }
 
  private:
   VisionTaskConfig config_;

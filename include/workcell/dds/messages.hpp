@@ -2,6 +2,7 @@
 // The channel payloads that cross processes and their DDS messages: the C structs idlc generates
 // from src/dds/workcell_messages.idl, the conversions between the two, and Message<T>, which names
 // a payload's struct and topic type.
+#include "workcell/control/camera_sample.hpp"
 #include "workcell/control/channel.hpp"
 #include "workcell/control/cycle_task.hpp"
 #include "workcell/control/feedback_sample.hpp"
@@ -30,13 +31,30 @@ struct Message<control::CounterSample> {
   static const dds_topic_descriptor_t& type() { return workcell_dds_CounterSampleMsg_desc; }
 };
 
-// from_message is false for a message no value could have produced (a phase CyclePhase does not
-// have); `out` is then unchanged.
+template <>
+struct Message<control::CameraSample> {
+  using Wire = workcell_dds_CameraSampleMsg;
+  static const dds_topic_descriptor_t& type() { return workcell_dds_CameraSampleMsg_desc; }
+};
+
+template <>
+struct Message<control::VisionProgress> {
+  using Wire = workcell_dds_VisionProgressMsg;
+  static const dds_topic_descriptor_t& type() { return workcell_dds_VisionProgressMsg_desc; }
+};
+
+// from_message is false for a message no value could have produced (an enumerator out of range, a
+// frame count outside 1..64); `out` is then unchanged.
 workcell_dds_FeedbackSampleMsg to_message(const control::Stamped<control::FeedbackSample>& s);
 bool from_message(const workcell_dds_FeedbackSampleMsg& m, control::Stamped<control::FeedbackSample>& out);
 workcell_dds_CounterSampleMsg to_message(const control::Stamped<control::CounterSample>& s);
 bool from_message(const workcell_dds_CounterSampleMsg& m, control::Stamped<control::CounterSample>& out);
 workcell_dds_CycleStatusMsg to_message(const control::Stamped<control::CycleStatus>& s);
 bool from_message(const workcell_dds_CycleStatusMsg& m, control::Stamped<control::CycleStatus>& out);
+// A camera sample's analysis keeps at most 64 frames' processing times (Observation::kMaxFrames).
+workcell_dds_CameraSampleMsg to_message(const control::Stamped<control::CameraSample>& s);
+bool from_message(const workcell_dds_CameraSampleMsg& m, control::Stamped<control::CameraSample>& out);
+workcell_dds_VisionProgressMsg to_message(const control::Stamped<control::VisionProgress>& s);
+bool from_message(const workcell_dds_VisionProgressMsg& m, control::Stamped<control::VisionProgress>& out);
 
 }  // namespace workcell::dds

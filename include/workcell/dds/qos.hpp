@@ -34,6 +34,12 @@ ChannelQos feedback_qos(std::chrono::nanoseconds period);
 // control::CounterSample, the joint counters for a feedback task elsewhere: reliable, keep-last 8,
 // volatile.
 ChannelQos counters_qos(std::chrono::nanoseconds period);
+// control::CameraSample, the camera port for a vision task elsewhere, every sensor state: reliable,
+// keep-last 64, volatile.
+ChannelQos camera_qos(std::chrono::nanoseconds period);
+// control::VisionProgress, the vision task's answer to each camera sample: reliable, keep-last 8,
+// volatile.
+ChannelQos vision_qos(std::chrono::nanoseconds period);
 // control::CycleStatus, published every sample: best-effort, keep-last 1, volatile.
 ChannelQos status_qos(std::chrono::nanoseconds period);
 

@@ -3,7 +3,8 @@
 // (docs/runtime.md, "The placement file"). It declares processes, their threads (scheduling: SCHED_FIFO
 // priority, CPUs) and which task runs on which thread; moving a task is an edit of this file. The
 // thread that runs the cycle task holds the robot and sensor links and is released by the robot's
-// states; a task on another thread or in another process talks to it over Cyclone DDS.
+// states; a task on another thread or in another process (vision, feedback) talks to it over
+// Cyclone DDS.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -49,14 +50,15 @@ struct Site {
 struct Layout {
   Site vision, cycle;
   std::optional<Site> feedback;  // when the controller has the feedback loop
-  // The feedback task runs away from the link thread (another thread or process): over DDS.
+  // A task runs away from the link thread (another thread or process): over DDS.
+  bool vision_elsewhere() const { return !(vision == cycle); }
   bool feedback_elsewhere() const { return feedback && !(*feedback == cycle); }
 };
 
 // Checks the placement against a controller: every task it has placed exactly once, each thread's
-// period that of its tasks, the vision task on the link thread (its frames arrive on the sensor
-// link). Tasks the controller does not have (feedback without the loop) are skipped. Throws
-// config::Error keyed by the placement file's keys.
+// period that of its tasks, the tasks away from the link thread on a thread each. Tasks the
+// controller does not have (feedback without the loop) are skipped. Throws config::Error keyed by
+// the placement file's keys.
 Layout resolve(const Placement& placement, const control::ControllerConfig& controller);
 
 // The process of that name; throws std::invalid_argument listing the names when there is none.

@@ -17,11 +17,12 @@
 
 namespace workcell::remote {
 
-// The feedback task on another thread or process (placement/): met over DDS (feedback_host.hpp).
-struct FeedbackElsewhere {
+// Tasks on another thread or process (placement/): met over DDS (task_host.hpp).
+struct TasksElsewhere {
   std::uint32_t dds_domain = 0;
   std::string session;
-  std::chrono::milliseconds join_timeout{10'000};  // for its endpoints to match, before the cell is called
+  bool vision = false, feedback = false;
+  std::chrono::milliseconds join_timeout{10'000};  // for their endpoints to match, before the cell is called
 };
 
 struct RemoteOptions {
@@ -35,7 +36,7 @@ struct RemoteOptions {
   // Testing the cell's guard: this many bad packets in all, sent beside the commands (replayed,
   // reordered, corrupted, truncated, of another version); the cell must drop every one.
   std::uint32_t chaos_packets = 0;
-  std::optional<FeedbackElsewhere> feedback_elsewhere;
+  std::optional<TasksElsewhere> elsewhere;
   // The link thread's (the calling thread's) scheduling, where permitted. Applied after the DDS
   // entities exist, so that Cyclone's own threads keep the ordinary scheduling and never take
   // the link thread's CPU at its priority.
@@ -51,6 +52,15 @@ struct FeedbackLink {
   std::uint64_t late_results = 0;
 };
 
+// How the vision task elsewhere kept up with the camera samples.
+struct VisionLink {
+  std::uint64_t samples_sent = 0;
+  // Answers the link thread waited for while a part was being imaged or analysed (so the cycle
+  // task sees what simulate's would), and those not in within a quarter of a robot period: the
+  // cycle task went on with the report before.
+  std::uint64_t awaited = 0, late = 0;
+};
+
 struct RemoteRun {
   sim::RunResult run;
   link::LinkCounters counters;  // of every datagram from the cell
@@ -60,6 +70,7 @@ struct RemoteRun {
   runtime::SeriesSnapshot state_to_command;  // per robot state: its arrival to the command on the wire
   std::optional<std::string> link_lost;      // why the run ended early
   std::optional<FeedbackLink> feedback;      // when the feedback task ran elsewhere
+  std::optional<VisionLink> vision;          // when the vision task ran elsewhere
   std::vector<std::string> not_applied;      // scheduling this machine did not allow
 };
 
