@@ -16,59 +16,73 @@ constexpr double kRfScale = 380.0;  // (3·2⁻⁵³)^(−1/6) = 379.8, rounded 
 constexpr double kRdScale = 575.0;  // (2⁻⁵³/4)^(−1/6) = 574.7, rounded up
 }  // namespace
 
-double carlson_rf(double x, double y, double z) {
-  const double a0 = (x + y + z) / 3;
-  double a = a0, scale = 1.0;  // scale = 4⁻ⁿ
-  const double q = kRfScale * std::max({std::abs(a0 - x), std::abs(a0 - y), std::abs(a0 - z)});
+namespace {
+
+// R_F's and R_D's duplication (DLMF 19.26.18) moves x, y and z alike; only the means, the sums and
+// the stopping rules differ. One loop serves both: R_F's terms are read off when its own rule
+// stops it, R_D's when its (later) rule does, so each is bit for bit what it would be alone, for
+// one set of square roots instead of two.
+struct CarlsonPair {
+  double rf, rd;
+};
+
+template <bool kWantRf, bool kWantRd>
+CarlsonPair carlson(double x, double y, double z) {
+  const double f0 = (x + y + z) / 3, d0 = (x + y + 3 * z) / 5;
+  double fa = f0, da = d0, scale = 1.0, sum = 0.0;
+  const double qf = kRfScale * std::max({std::abs(f0 - x), std::abs(f0 - y), std::abs(f0 - z)});
+  const double qd = kRdScale * std::max({std::abs(d0 - x), std::abs(d0 - y), std::abs(d0 - z)});
   const double x0 = x, y0 = y;
-  while (q * scale >= std::abs(a)) {
+  bool rf_open = kWantRf, rd_open = kWantRd;
+  CarlsonPair out{0.0, 0.0};
+  for (;;) {
+    if (rf_open && qf * scale < std::abs(fa)) {
+      const double X = (f0 - x0) * scale / fa, Y = (f0 - y0) * scale / fa, Z = -(X + Y);
+      const double e2 = X * Y - Z * Z, e3 = X * Y * Z;
+      out.rf = (1 - e2 / 10 + e3 / 14 + e2 * e2 / 24 - 3 * e2 * e3 / 44) / std::sqrt(fa);
+      rf_open = false;
+    }
+    if (rd_open && qd * scale < std::abs(da)) {
+      const double X = (d0 - x0) * scale / da, Y = (d0 - y0) * scale / da, Z = -(X + Y) / 3;
+      const double xy = X * Y, z2 = Z * Z;
+      const double e2 = xy - 6 * z2, e3 = (3 * xy - 8 * z2) * Z, e4 = 3 * (xy - z2) * z2, e5 = xy * z2 * Z;
+      const double series = 1 - 3 * e2 / 14 + e3 / 6 + 9 * e2 * e2 / 88 - 3 * e4 / 22 - 9 * e2 * e3 / 52 + 3 * e5 / 26;
+      out.rd = scale * series / (da * std::sqrt(da)) + 3 * sum;
+      rd_open = false;
+    }
+    if (!rf_open && !rd_open) return out;
     const double sx = std::sqrt(x), sy = std::sqrt(y), sz = std::sqrt(z);
     const double lambda = sx * sy + sx * sz + sy * sz;
+    if (rd_open) sum += scale / (sz * (z + lambda));
     x = (x + lambda) / 4;
     y = (y + lambda) / 4;
     z = (z + lambda) / 4;
-    a = (a + lambda) / 4;
+    fa = (fa + lambda) / 4;
+    da = (da + lambda) / 4;
     scale /= 4;
   }
-  const double X = (a0 - x0) * scale / a, Y = (a0 - y0) * scale / a, Z = -(X + Y);
-  const double e2 = X * Y - Z * Z, e3 = X * Y * Z;
-  return (1 - e2 / 10 + e3 / 14 + e2 * e2 / 24 - 3 * e2 * e3 / 44) / std::sqrt(a);
 }
 
-double carlson_rd(double x, double y, double z) {
-  const double a0 = (x + y + 3 * z) / 5;
-  double a = a0, scale = 1.0, sum = 0.0;
-  const double q = kRdScale * std::max({std::abs(a0 - x), std::abs(a0 - y), std::abs(a0 - z)});
-  const double x0 = x, y0 = y;
-  while (q * scale >= std::abs(a)) {
-    const double sx = std::sqrt(x), sy = std::sqrt(y), sz = std::sqrt(z);
-    const double lambda = sx * sy + sx * sz + sy * sz;
-    sum += scale / (sz * (z + lambda));
-    x = (x + lambda) / 4;
-    y = (y + lambda) / 4;
-    z = (z + lambda) / 4;
-    a = (a + lambda) / 4;
-    scale /= 4;
-  }
-  const double X = (a0 - x0) * scale / a, Y = (a0 - y0) * scale / a, Z = -(X + Y) / 3;
-  const double xy = X * Y, z2 = Z * Z;
-  const double e2 = xy - 6 * z2, e3 = (3 * xy - 8 * z2) * Z, e4 = 3 * (xy - z2) * z2, e5 = xy * z2 * Z;
-  const double series = 1 - 3 * e2 / 14 + e3 / 6 + 9 * e2 * e2 / 88 - 3 * e4 / 22 - 9 * e2 * e3 / 52 + 3 * e5 / 26;
-  return scale * series / (a * std::sqrt(a)) + 3 * sum;
-}
+}  // namespace
+
+double carlson_rf(double x, double y, double z) { return carlson<true, false>(x, y, z).rf; }
+
+double carlson_rd(double x, double y, double z) { return carlson<false, true>(x, y, z).rd; }
 
 double legendre_e(double k, double phi) {
   const double s = std::sin(phi), c = std::cos(phi), k2 = k * k;
   // k = 1: E = sin φ; both R_F and R_D diverge at φ = π/2 there, their difference does not.
   if (k2 >= 1.0) return s;
   const double y = 1 - k2 * s * s;
-  return s * carlson_rf(c * c, y, 1.0) - k2 * s * s * s / 3 * carlson_rd(c * c, y, 1.0);
+  const auto r = carlson<true, true>(c * c, y, 1.0);
+  return s * r.rf - k2 * s * s * s / 3 * r.rd;
 }
 
 double legendre_e(double k) {
   const double k2 = k * k;
   if (k2 >= 1.0) return 1.0;
-  return carlson_rf(0.0, 1 - k2, 1.0) - k2 / 3 * carlson_rd(0.0, 1 - k2, 1.0);
+  const auto r = carlson<true, true>(0.0, 1 - k2, 1.0);
+  return r.rf - k2 / 3 * r.rd;
 }
 
 double thesis_elliptic_e(double alpha, double phi) {
@@ -93,12 +107,14 @@ double EllipseArc::at(double beta) const {
   return b_ * legendre_e(k_, beta);
 }
 
-double EllipseArc::angle_for(double s) const {
+double EllipseArc::angle_for(double s) const { return angle_for(s, kHalfPi * s / std::max(total(), 1e-300)); }
+
+double EllipseArc::angle_for(double s, double guess) const {
   const double total = this->total();
   if (s <= 0.0) return 0.0;
   if (s >= total) return kHalfPi;
   // S is increasing and convex-concave at worst; Newton with a bisection safeguard.
-  double lo = 0.0, hi = kHalfPi, beta = kHalfPi * s / total;
+  double lo = 0.0, hi = kHalfPi, beta = std::clamp(guess, 0.0, kHalfPi);
   for (int i = 0; i < 60; ++i) {
     const double f = at(beta) - s;
     if (std::abs(f) <= 1e-15 * std::max(total, 1e-12)) break;

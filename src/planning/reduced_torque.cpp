@@ -33,8 +33,18 @@ EllipseSolution solve_virtual_interception_exact(const EllipseProblem& p) {
   auto f = [&](double x) { return virtual_interception_residual(p, x); };
   double lo = p.c1, f_lo = f(lo);
   if (f_lo == 0.0) return {lo, {}};
-  double step = std::max(0.01, 0.05 * (std::abs(p.c1) + remaining_arc(p, p.c1)));
   double hi = lo, f_hi = f_lo;
+  // The arc grows no faster than the ellipse's horizontal axis, which grows no faster than x_vo, so
+  // df/dx ≤ v_c − V_r: when the robot is the faster, f falls at least that fast, its one root lies
+  // at most f(C1)/(V_r − v_c) downstream, and that point brackets it at once.
+  if (const double margin = p.robot_speed - p.belt_speed; margin > 0.0 && f_lo > 0.0) {
+    const double bound = lo + f_lo / margin;
+    if (const double f_bound = f(bound); f_bound <= 0.0) {
+      hi = bound;
+      f_hi = f_bound;
+    }
+  }
+  double step = std::max(0.01, 0.05 * (std::abs(p.c1) + remaining_arc(p, p.c1)));
   for (int i = 0; i < 60 && f_hi > 0.0; ++i) {
     lo = hi;
     f_lo = f_hi;
@@ -170,8 +180,10 @@ PathStep ReducedTorqueModel::intercept(const PathInput& in) {
     velocity_x_ = 0.0;
     return out;
   }
-  // Advance exactly `step` along the arc (the exact form of 4.50's Δβ).
-  beta_ = ellipse.angle_for(arc - step);
+  // Advance exactly `step` along the arc (the exact form of 4.50's Δβ), from 4.50's own first-order
+  // Δβ = step / (dS/dβ).
+  const double rate = ellipse_arc_rate(a, b, beta_);
+  beta_ = ellipse.angle_for(arc - step, rate > 0.0 ? beta_ - step / rate : beta_);
   out.increment = point(beta_) - in.command;
   return out;
 }

@@ -33,8 +33,10 @@ class EllipseArc {
   EllipseArc(double a, double b);
   double at(double beta) const;                  // S(β)
   double total() const { return at(kQuarter); }  // S(π/2)
-  // The angle β at which S(β) = s (0 ≤ s ≤ S(π/2)); Newton from a bracketing guess.
+  // The angle β at which S(β) = s (0 ≤ s ≤ S(π/2)); Newton from a guess (by default S taken as
+  // proportional to β), safeguarded by bisection.
   double angle_for(double s) const;
+  double angle_for(double s, double guess) const;
 
  private:
   static constexpr double kQuarter = 1.57079632679489661923;  // π/2
