@@ -71,6 +71,13 @@ std::string_view describe(IkFailure failure) {
 }
 
 IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds& thresholds) const {
+  return solve(target, {}, thresholds, nullptr);
+}
+
+// The configurations `filter` rejects are skipped where their branch splits off, so a posture
+// fixed in full costs one wrist solution of eight; `filled` marks the solutions computed.
+IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& filter,
+                              const SingularityThresholds& thresholds, std::array<bool, 8>* filled) const {
   IkSolutions out;
   const Pose g = target * home_inverse_;  // product of the six joint motions
   const Vec3 wrist = g * wrist_home_;
@@ -118,10 +125,14 @@ IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds&
   const Vec3 g6 = g.rotation * w6, g5 = g.rotation * w5;
   const Vec3 w45 = w4.cross(w5);
   for (const int arm_sign : {1, -1}) {
+    const bool right = sh.beta * arm_sign * vertical > 0;
+    if (filter.right && *filter.right != right) continue;
     const Vec3 z = sh.alpha * w1 + sh.beta * w2 + arm_sign * gamma * w12;
     const Angle a1 = rotation_between(w1, z, to_wrist);
     for (std::size_t e = 0; e < 2; ++e) {
       const int elbow_sign = e == 0 ? 1 : -1;
+      const bool up = elbow_sign * arm_sign * vertical > 0;
+      if (filter.up && *filter.up != up) continue;
       const Angle a2 = rotation_between(w2, p3[e], z);
       // Wrist: R4 R5 R6 = (R1 R2 R3)^-1 g.rotation, applied to the directions of axes 6 and 5.
       const auto unwind = [&](const Vec3& x) {
@@ -131,6 +142,7 @@ IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds&
       const TwoAxes wr = two_axes(w4, w5, w6, v6);
       const double gamma_w = std::sqrt(std::max(0.0, wr.gamma_squared));
       for (const int wrist_sign : {-1, 1}) {
+        if (filter.flip && *filter.flip != (wrist_sign > 0)) continue;
         const Vec3 zw = wr.alpha * w4 + wr.beta * w5 + wrist_sign * gamma_w * w45;
         const Angle a5 = rotation_between(w5, w6, zw);
         const Angle a4 = rotation_between(w4, zw, v6);
@@ -138,11 +150,12 @@ IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds&
         const Angle a6 = rotation_between(w6, w5, t6);
 
         Configuration conf;
-        conf.right = sh.beta * arm_sign * vertical > 0;
-        conf.up = elbow_sign * arm_sign * vertical > 0;
+        conf.right = right;
+        conf.up = up;
         conf.flip = wrist_sign > 0;
-        IkSolution& sol =
-            out.solution[static_cast<std::size_t>((conf.right ? 0 : 4) + (conf.up ? 0 : 2) + (conf.flip ? 1 : 0))];
+        const auto index = static_cast<std::size_t>((conf.right ? 0 : 4) + (conf.up ? 0 : 2) + (conf.flip ? 1 : 0));
+        if (filled) (*filled)[index] = true;
+        IkSolution& sol = out.solution[index];
         sol.configuration = conf;
         sol.q << a1.theta, a2.theta, theta3[e], a4.theta, a5.theta, a6.theta;
         for (int i = 0; i < kJoints; ++i) {
@@ -162,11 +175,13 @@ IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds&
 std::optional<IkSolution> Kinematics::nearest(const Pose& target, const Joints& current,
                                               const ConfigurationFilter& filter,
                                               const SingularityThresholds& thresholds) const {
-  const IkSolutions all = inverse(target, thresholds);
+  std::array<bool, 8> filled{};
+  const IkSolutions all = solve(target, filter, thresholds, &filled);
   std::optional<IkSolution> best;
   double best_distance = 0.0;
-  for (const IkSolution& s : all) {
-    if (!filter.accepts(s.configuration)) continue;
+  for (std::size_t index = 0; index < filled.size(); ++index) {
+    if (!filled[index]) continue;
+    const IkSolution& s = all.solution[index];
     IkSolution moved = s;
     bool fits = true;
     for (int i = 0; i < kJoints && fits; ++i) {

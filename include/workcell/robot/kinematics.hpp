@@ -93,6 +93,8 @@ class Kinematics {
                                     const SingularityThresholds& thresholds = {}) const;
 
  private:
+  IkSolutions solve(const Pose& target, const ConfigurationFilter& filter, const SingularityThresholds& thresholds,
+                    std::array<bool, 8>* filled) const;
   static Singularity classify(double wrist, double elbow, double shoulder, const SingularityThresholds& t);
 
   RobotModel model_;
