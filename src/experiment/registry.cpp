@@ -3,6 +3,7 @@
 #include "workcell/experiment/experiment.hpp"
 #include "workcell/experiment/thesis_4_4.hpp"
 #include "workcell/experiment/thesis_5.hpp"
+#include "workcell/experiment/thesis_i.hpp"
 
 namespace workcell::experiment {
 
@@ -16,6 +17,10 @@ const std::vector<Entry>& registry() {
        "The overall feedback loop as in thesis chapter 5: no feedback, P, Ziegler-Nichols PI and PID, the fine-tuned PI "
        "for MT and RT; figs. 5.1, 5.3-5.7",
        [] { return run_thesis_5(); }},
+      {"thesis-I",
+       "Incremental image processing as in thesis appendix I.6: drifts measured by the wrist camera from critical "
+       "points, quasi-static; Tables I.1 and I.2",
+       [] { return run_thesis_i(); }},
   };
   return entries;
 }

@@ -5,17 +5,13 @@
 #include <cmath>
 #include <string>
 
+#include "tables.hpp"
 using namespace workcell::experiment;
 
 namespace {
 
-const Table& table(const Experiment& e, const std::string& id) {
-  for (const auto& t : e.tables)
-    if (t.id == id) return t;
-  throw std::runtime_error("no table " + id);
-}
-
-double value(const Cell& c) { return std::get<double>(c.value); }
+using test::table;
+using test::value;
 
 TEST(Thesis5, TablesHoldTheThesisCasesWithTheirMeasuredResponses) {
   Thesis5Options o;

@@ -8,6 +8,8 @@ workcell_test(vision_tests
     refusal_test.cpp
     station_test.cpp
     settings_test.cpp
+    critical_points_test.cpp
+    drift_test.cpp
   DEPENDS workcell_vision ${OpenCV_LIBS})
 workcell_test(vision_cli_tests SOURCES cli_test.cpp DEPENDS workcell_test_support nlohmann_json::nlohmann_json)
 add_dependencies(vision_cli_tests workcell)
