@@ -281,7 +281,8 @@ DriftEstimate DriftEstimator::estimate(const PlanePose& primary, const PlanePose
     }
     // In the workpiece frame of the primary pose: r'_i = R(Δθ)·r_i + Δr_θ (I.14). Δθ by atan2 of the
     // summed cross and dot products of the points about their mean, which for two points a, b is
-    // (I.20)–(I.23) solved without losing the sign; Δr_θ from the means (I.24, over all points).
+    // (I.20)–(I.23) solved without losing the sign; Δr_θ from the means (I.24, over all points;
+    // docs/errata.md 12, 13, 17).
     const std::size_t n = plan_->points.size();
     Vec2 mean_model = Vec2::Zero(), mean_found = Vec2::Zero();
     std::vector<Vec2> found(n);

@@ -30,7 +30,7 @@ struct WristCameraConfig {
   int rows = 128;                  // along its y axis
   double field_x_mm = 128.0;       // the window on the part's top face, along the columns
   double field_y_mm = 64.0;        // and along the rows
-  Vec2 offset_mm = Vec2(0, 60.0);  // r_w: the optical axis from the joint-6 axis, effector frame
+  Vec2 offset_mm = Vec2(0, 60.0);  // r_w: joint-6 axis to the optical axis, effector frame (errata 15)
   double mount_angle_rad = 0.0;    // the camera's x axis from the effector's
   double recharge_s = 8.0;         // the strobe's charging time: frames at least this far apart (appendix K)
   RenderConfig render;
