@@ -1,1 +1,1 @@
-workcell_module(cell SOURCES conveyor.cpp DEPENDS workcell_geometry)
+workcell_module(cell SOURCES conveyor.cpp drift.cpp DEPENDS workcell_geometry)

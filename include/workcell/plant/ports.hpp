@@ -12,6 +12,7 @@
 
 #include "workcell/geometry/vector.hpp"
 #include "workcell/vision/analysis.hpp"
+#include "workcell/vision/wrist_camera.hpp"
 
 namespace workcell::plant {
 
@@ -98,6 +99,24 @@ class CameraPort {
   virtual FrameAnalysis take_first_frame() = 0;
   // The analysis's own words for its last refusal (for the summary and the log).
   virtual std::string refusal_detail() const = 0;
+};
+
+// The auxiliary camera on the wrist (appendix I.3, appendix K): a binary camera turning with the
+// effector, lit by a strobe that must recharge between frames. What a frame gives is the boundary
+// points of the silhouettes in it and where the effector stood (its joint counters), both in the
+// cell's plane (mm; vision/wrist_camera.hpp).
+struct WristFrame {
+  bool taken = false;  // false: the strobe had not recharged
+  vision::PlanePose effector;
+  std::vector<vision::Vec2> boundary;
+};
+
+class WristCameraPort {
+ public:
+  virtual ~WristCameraPort() = default;
+  // Takes a frame now with the effector turned to effector_theta (rad; the wrist's rotation is the
+  // controller's to command). Called once per measurement: not on the periodic path.
+  virtual WristFrame take_frame(double effector_theta) = 0;
 };
 
 }  // namespace workcell::plant
