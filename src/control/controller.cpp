@@ -75,6 +75,18 @@ std::vector<config::Issue> ControllerConfig::validate() const {
               "whose controller_model has encoders (e.g. \"puma560-thesis\")");
     c.require(feedback_model.has_value(), "feedback.model", "the loop needs a robot model for its forward kinematics");
   }
+  if (drift) {
+    c.non_negative(drift->measure_after, "wrist_camera.measure_after_s");
+    c.non_negative(drift->settle_time, "wrist_camera.settle_time_s");
+    c.positive(drift->offset_speed, "wrist_camera.offset_speed_mm_s", mm);
+    try {
+      drift->camera.validate();
+    } catch (const std::invalid_argument& e) {
+      c.require(false, "wrist_camera", e.what());
+    }
+    c.require(drift->parts && !drift->part.empty(), "workpiece.part",
+              "the wrist camera measures a library part: name it (workpiece.part)");
+  }
   return c.issues;
 }
 
@@ -101,6 +113,12 @@ Controller::Controller(const ControllerConfig& config, ControllerPorts ports, Fe
              config_.model_timing(), ports.robot, ports.belt, vision_.reports()) {
   slots_.push_back({&vision_, 0.0});
   slots_.push_back({&cycle_, config_.timing.sample_period});
+  if (config_.drift) {
+    if (!ports.wrist_camera) throw std::invalid_argument("the drift correction needs the wrist camera");
+    drift_.emplace(*config_.drift, *ports.wrist_camera, cycle_.status(), vision_.reports());
+    cycle_.attach_target_offset(drift_->output());
+    slots_.push_back({&*drift_, config_.timing.sample_period});
+  }
   if (!config_.feedback) return;
   if (feedback == FeedbackSite::elsewhere) {
     cycle_.attach_feedback(feedback_site_.emplace());

@@ -144,6 +144,8 @@ void CycleTask::step(const Release& release) {
   if (observation_) {
     part = observation_->position +
            Vec3(static_cast<double>(counts - observation_->belt_counts) * belt_.resolution(), 0.0, 0.0);
+    if (target_offset_)
+      if (const auto o = target_offset_->latest()) *part += o->value.offset;
   }
 
   Vec3 increment = Vec3::Zero();

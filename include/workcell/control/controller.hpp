@@ -9,6 +9,7 @@
 
 #include "workcell/config/reader.hpp"
 #include "workcell/control/cycle_task.hpp"
+#include "workcell/control/drift_task.hpp"
 #include "workcell/control/feedback_task.hpp"
 #include "workcell/control/task.hpp"
 #include "workcell/control/vision_task.hpp"
@@ -35,6 +36,8 @@ struct ControllerConfig {
   std::optional<FeedbackConfig> feedback;
   std::optional<robot::RobotModel> counter_model;
   std::optional<robot::RobotModel> feedback_model;
+  // The wrist camera's drift measurement and correction (appendix I.5).
+  std::optional<DriftCorrectionConfig> drift;
 
   // The timing the path model uses: the controller's, or zeros for the "delays ignored" controller.
   planning::ControllerTiming model_timing() const;
@@ -47,6 +50,7 @@ struct ControllerPorts {
   const plant::BeltSensor& belt;
   plant::CameraPort& camera;
   const plant::JointEncoderBoard* encoders = nullptr;  // needed by the feedback loop
+  plant::WristCameraPort* wrist_camera = nullptr;      // needed by the drift correction
 };
 
 // Where the feedback task runs. Elsewhere (another thread or process, placement/): this controller
@@ -73,6 +77,7 @@ class Controller {
   const VisionTask& vision() const { return vision_; }
   const CycleTask& cycle() const { return cycle_; }
   const FeedbackTask* feedback() const { return feedback_ ? &*feedback_ : nullptr; }
+  const DriftTask* drift() const { return drift_ ? &*drift_ : nullptr; }
   // The feedback results the path task uses: the task's output here, feedback_input() elsewhere;
   // null without the loop.
   const Channel<FeedbackSample>* feedback_results() const;
@@ -86,6 +91,7 @@ class Controller {
   ControllerConfig config_;
   VisionTask vision_;
   CycleTask cycle_;
+  std::optional<DriftTask> drift_;
   std::optional<FeedbackTask> feedback_;
   std::optional<Channel<FeedbackSample>> feedback_site_;  // FeedbackSite::elsewhere
   std::vector<TaskSlot> slots_;

@@ -55,6 +55,12 @@ struct CycleStatus {
   double belt_speed = 0.0;      // v_c[k] as measured
 };
 
+// Where the path task's target lies from the part's position p_w (the drift task's aiming pose and
+// correction, appendix I.5).
+struct TargetOffset {
+  Vec3 offset = Vec3::Zero();  // m, cell frame
+};
+
 // What happened in the cycle, for the summary.
 struct CycleEvents {
   std::optional<double> detect_time, observation_time, track_start_time, return_time, done_time;
@@ -84,6 +90,8 @@ class CycleTask final : public Task {
   // Closes the outer loop: while synchronising, the latest output of the feedback task (a position
   // offset along x) is added to every increment (5.8).
   void attach_feedback(const Channel<FeedbackSample>& feedback) { feedback_.emplace(feedback); }
+  // While tracking, the target is p_w plus the latest of these (control/drift_task.hpp).
+  void attach_target_offset(const Channel<TargetOffset>& offset) { target_offset_.emplace(offset); }
 
  private:
   double measure_belt_speed(std::int64_t counts, double now);
@@ -112,6 +120,7 @@ class CycleTask final : public Task {
   std::array<Reading, CycleConfig::kMaxSpeedWindow + 1> history_{};
   std::size_t history_size_ = 0, history_start_ = 0;
   std::optional<Reader<FeedbackSample>> feedback_;
+  std::optional<Reader<TargetOffset>> target_offset_;
   std::int64_t k_ = 0;  // this release's index
 };
 
