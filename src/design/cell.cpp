@@ -185,8 +185,8 @@ void read_supervisor(config::Table& root, Cell& c) {
 
 // What a scenario says about the run rather than the cell (docs/scenario.md): the belt's
 // disturbances, the encoder, the camera model, sensor noise, the arm's models, the path model, the
-// outer loop, the output. Accepted unused, so that every scenario is a cell file; the camera
-// station's settings are checked as the simulator checks them.
+// outer loop, the part's drift and the wrist camera, the output. Accepted unused, so that every scenario is a cell
+// file; the camera station's settings are checked as the simulator checks them.
 void accept_run_settings(config::Table& root) {
   const auto accept = [&root](std::string_view table, std::initializer_list<std::string_view> keys) {
     if (auto t = root.optional_table(table)) t->ignore(keys);
@@ -205,6 +205,10 @@ void accept_run_settings(config::Table& root) {
   accept("path", {"model", "delays", "lead_mm", "solver", "segments"});
   accept("feedback", {"enabled", "kc", "ti_s", "td_s", "max_output_mm", "max_step_mm", "sample_period_ms", "delay_ms",
                       "model", "tool_mm"});
+  accept("drift", {"step_time_s", "step_mm", "step_deg", "rate_start_s", "rate_end_s", "rate_mm_s", "rate_deg_s",
+                   "vibration_mm", "vibration_deg", "vibration_time_constant_s", "seed"});
+  accept("wrist_camera", {"columns", "rows", "field_mm", "offset_mm", "mount_angle_deg", "recharge_s",
+                          "noise_probability", "measure_after_s", "settle_time_s", "offset_speed_mm_s", "correct"});
   accept("simulation", {"max_time_s", "interception_tolerance_mm", "sync_tolerance_mm"});
   accept("output", {"directory", "html_report", "settling_time_s"});
 }

@@ -97,6 +97,24 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
                              {"window_s", {num(t.window_from), num(t.window_to)}},
                              {"peak", peaks}};
   }
+  if (s.drift) {
+    // The wrist camera's measurement (appendix I.5), present only with a wrist camera.
+    const auto& d = *s.drift;
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    nlohmann::ordered_json drift = {{"aim_time_s", or_null(d.aim_time)}, {"frame_time_s", or_null(d.frame_time)}};
+    if (d.strobe_not_ready) drift["result"] = "the strobe had not recharged";
+    if (d.estimate) {
+      const auto& e = *d.estimate;
+      drift["result"] = vision::describe(e.refusal);
+      if (e.ok()) {
+        drift["translation_mm"] = {num(e.translation_mm.x()), num(e.translation_mm.y())};
+        drift["rotation_deg"] = num(e.rotation_rad * kDeg);
+        drift["effector_rotation_deg"] = num(*d.effector_rotation * kDeg);
+      }
+    }
+    drift["corrected"] = sc.controller.drift && sc.controller.drift->apply && d.estimate && d.estimate->ok();
+    j["drift"] = drift;
+  }
   j["clipped_samples"] = s.clipped_samples;
   const auto& mc = sc.plant.motion_controller;
   const auto& timing = sc.controller.timing;

@@ -12,6 +12,7 @@ Plant::Plant(const Scenario& s)
     : conveyor_(s.plant.conveyor),
       encoder_(s.plant.encoder_resolution, s.plant.encoder_resolution * (1.0 + s.plant.encoder_scale_error)),
       part_(s.plant.workpiece, s.plant.conveyor.centreline_y, s.plant.conveyor.surface_z),
+      part_theta_(s.plant.workpiece.theta),
       detector_(s.plant.camera.station_x + s.plant.camera.detector_offset),
       motion_controller_(s.plant.motion_controller, s.controller.cycle.home),
       arm_(plant::make_arm(s.plant.arm)),
@@ -20,7 +21,13 @@ Plant::Plant(const Scenario& s)
       camera_(s, view_) {
   if (auto why = arm_->reset(s.controller.cycle.home)) throw std::invalid_argument(fmt::format("robot home: {}", *why));
   if (arm_->counters()) encoders_.emplace(*arm_, s.plant.encoder_delay);
-  view_.part_theta = s.plant.workpiece.theta;
+  view_.part_theta = part_theta_;
+  if (s.plant.drift.any()) drift_.emplace(s.plant.drift);
+  if (s.plant.wrist_camera) {
+    if (!s.plant.parts) throw std::invalid_argument("the wrist camera needs the parts library");
+    wrist_.emplace(*s.plant.wrist_camera, s.plant.parts->get(s.plant.workpiece.part), view_, *arm_,
+                   s.plant.vision.seed);
+  }
 }
 
 void Plant::observe(double t) {
@@ -31,6 +38,12 @@ void Plant::observe(double t) {
   view_.belt_speed = conveyor_.speed();
   view_.belt_counts = belt_.counts();
   view_.part_target = part_.target(conveyor_.position());
+  view_.time = t;
+  if (drift_) {
+    drift_now_ = drift_->advance(t);
+    view_.part_target += drift_now_.translation;
+    view_.part_theta = part_theta_ + drift_now_.rotation;
+  }
   if (encoders_) encoders_->sample(t);
 }
 
@@ -39,10 +52,14 @@ void Plant::advance(double t, double dt) {
   arm_->step(motion_controller_.setpoint(t + dt), dt);
 }
 
-control::ControllerPorts Plant::ports() { return {robot_port_, belt_, camera_, encoders_ ? &*encoders_ : nullptr}; }
+control::ControllerPorts Plant::ports() {
+  return {robot_port_, belt_, camera_, encoders_ ? &*encoders_ : nullptr, wrist_ ? &*wrist_ : nullptr};
+}
 
 PlantTruth Plant::truth() const {
-  return {conveyor_.position(), conveyor_.speed(), part_.target(conveyor_.position()), arm_->tool_position()};
+  Vec3 part = part_.target(conveyor_.position());
+  if (drift_) part += drift_now_.translation;
+  return {conveyor_.position(), conveyor_.speed(), part, arm_->tool_position()};
 }
 
 PlantDetails Plant::details() const { return {camera_.refusal_detail(), arm_->fault().value_or("")}; }

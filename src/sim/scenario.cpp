@@ -279,6 +279,79 @@ void read_feedback(config::Table& root, Scenario& s) {
   if (enabled) controller.feedback = c;
 }
 
+// A pair of numbers (x, y), in mm or mm/s, or the fallback.
+vision::Vec2 pair_or(config::Table& t, std::string_view key, const vision::Vec2& fallback, double bound,
+                     std::string_view unit) {
+  const auto v = t.optional_numbers(key, 2, Range::between(-bound, bound), unit);
+  return v ? vision::Vec2((*v)[0], (*v)[1]) : fallback;
+}
+
+// The part's drift relative to the belt (appendix I): off unless the section says otherwise.
+void read_drift(config::Table& root, Scenario& s) {
+  auto t = root.optional_table("drift");
+  if (!t) return;
+  auto& d = s.plant.drift;
+  const auto to_m = [](const vision::Vec2& v) { return Vec3(v.x() * mm, v.y() * mm, 0.0); };
+  d.step_time = t->number_or("step_time_s", 0, Range::between(0, kMaxRunTime), "s");
+  d.step = to_m(pair_or(*t, "step_mm", vision::Vec2::Zero(), 100, "mm"));
+  d.step_rotation = t->number_or("step_deg", 0, Range::between(-45, 45), "deg") * deg;
+  d.rate_start = t->number_or("rate_start_s", 0, Range::between(0, kMaxRunTime), "s");
+  d.rate_end = t->number_or("rate_end_s", d.rate_start, Range::between(0, kMaxRunTime), "s");
+  if (d.rate_end < d.rate_start) t->fail("rate_end_s", "must not be earlier than rate_start_s");
+  d.rate = to_m(pair_or(*t, "rate_mm_s", vision::Vec2::Zero(), 100, "mm/s"));
+  d.rotation_rate = t->number_or("rate_deg_s", 0, Range::between(-45, 45), "deg/s") * deg;
+  d.vibration = t->number_or("vibration_mm", 0, Range::between(0, 50), "mm") * mm;
+  d.vibration_rotation = t->number_or("vibration_deg", 0, Range::between(0, 45), "deg") * deg;
+  d.vibration_time_constant = t->number_or("vibration_time_constant_s", 0.5, Range::between(0.001, 1000), "s");
+  d.seed = static_cast<std::uint64_t>(t->integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+}
+
+// The wrist camera (appendix I.3, K): the plant's, and the controller's copy with its drift task.
+void read_wrist_camera(config::Table& root, Scenario& s) {
+  auto t = root.optional_table("wrist_camera");
+  if (!t) return;
+  vision::WristCameraConfig c;
+  c.columns = static_cast<int>(t->integer_or("columns", c.columns, 8, 4096));
+  c.rows = static_cast<int>(t->integer_or("rows", c.rows, 8, 4096));
+  const auto field = t->optional_numbers("field_mm", 2, Range::between(1, 1000), "mm");
+  if (field) {
+    c.field_x_mm = (*field)[0];
+    c.field_y_mm = (*field)[1];
+  }
+  c.offset_mm = pair_or(*t, "offset_mm", c.offset_mm, 1000, "mm");
+  c.mount_angle_rad = t->number_or("mount_angle_deg", 0, Range::between(-180, 180), "deg") * deg;
+  c.recharge_s = t->number_or("recharge_s", c.recharge_s, Range::between(0, 600), "s");
+  c.render.noise_probability = t->number_or("noise_probability", 0, Range::between(0, 0.5), "");
+  control::DriftCorrectionConfig d;
+  d.measure_after = t->number_or("measure_after_s", d.measure_after, Range::between(0, kMaxRunTime), "s");
+  d.settle_time = t->number_or("settle_time_s", d.settle_time, Range::between(0, 60), "s");
+  d.offset_speed = t->number_or("offset_speed_mm_s", 100, Range::between(1, 1000), "mm/s") * mm;
+  d.apply = t->boolean_or("correct", true);
+  auto& p = s.plant;
+  if (!p.parts) {
+    try {
+      p.parts = std::make_shared<const vision::PartsLibrary>(
+          vision::PartsLibrary::load(vision::PartsLibrary::default_file()));
+    } catch (const config::Error& e) {
+      for (const auto& issue : e.issues()) root.fail("wrist_camera", issue.to_string());
+    }
+  }
+  if (p.workpiece.part.empty()) {
+    root.table("workpiece").fail("part", "the wrist camera measures a library part: name it");
+  } else if (p.parts) {
+    try {
+      p.parts->get(p.workpiece.part);
+    } catch (const std::invalid_argument& e) {
+      root.table("workpiece").fail("part", e.what());
+    }
+  }
+  d.camera = c;
+  d.parts = p.parts;
+  d.part = p.workpiece.part;
+  p.wrist_camera = c;
+  s.controller.drift = d;
+}
+
 Scenario read(config::Document& doc) {
   Scenario s;
   s.source = doc.source_name();
@@ -298,6 +371,8 @@ Scenario read(config::Document& doc) {
   read_path(root.table("path"), s);
   read_supervisor(root, s);
   read_feedback(root, s);
+  read_drift(root, s);
+  read_wrist_camera(root, s);
   const auto& arm = s.plant.arm;
   const Vec3& home = s.controller.cycle.home;
   if (arm.has_joints() && arm.model && arm.controller_model && all_finite(home)) {

@@ -210,6 +210,7 @@ RunResult Recorder::finish(const PlantDetails& details, const std::optional<robo
   sum.observation_time = ev.observation_time;
   sum.departure_time = ev.track_start_time;
   sum.observation = cycle.observation();
+  if (const auto* drift = controller_.drift()) sum.drift = drift->events();
   if (interception_time_) sum.interception_time = interception_time_;
   if (sync_start_point_) {
     sum.sync_start_time = sync_start_;

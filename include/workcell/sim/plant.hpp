@@ -56,6 +56,7 @@ class Plant {
   cell::Conveyor conveyor_;
   const cell::BeltEncoder encoder_;
   const cell::Workpiece part_;
+  double part_theta_;
   cell::Detector detector_;
   plant::MotionController motion_controller_;
   std::unique_ptr<plant::Arm> arm_;
@@ -64,6 +65,9 @@ class Plant {
   SimulatedBeltSensor belt_;
   SimulatedCamera camera_;
   std::optional<SimulatedEncoderBoard> encoders_;
+  std::optional<cell::PartDrift> drift_;
+  cell::DriftOffset drift_now_;
+  std::optional<SimulatedWristCamera> wrist_;
 };
 
 }  // namespace workcell::sim

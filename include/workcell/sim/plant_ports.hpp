@@ -17,6 +17,7 @@
 #include "workcell/plant/ports.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/vision/station.hpp"
+#include "workcell/vision/wrist_camera.hpp"
 
 namespace workcell::sim {
 
@@ -74,6 +75,7 @@ struct CameraView {
   std::int64_t belt_counts = 0;
   Vec3 part_target = Vec3::Zero();  // true target point of the part now
   double part_theta = 0.0;
+  double time = 0.0;  // s
 };
 
 class SimulatedCamera final : public plant::CameraPort {
@@ -97,6 +99,23 @@ class SimulatedCamera final : public plant::CameraPort {
   std::string part_;
   double station_x_ = 0.0, centreline_ = 0.0, target_z_ = 0.0;
   std::string refusal_detail_;
+};
+
+// The wrist camera over the simulated part: the frame is rendered where the arm's tool really is,
+// turned as the controller commands, with the strobe's recharge time between flashes.
+class SimulatedWristCamera final : public plant::WristCameraPort {
+ public:
+  SimulatedWristCamera(const vision::WristCameraConfig& config, const vision::Part& part, const CameraView& view,
+                       const plant::Arm& arm, std::uint64_t seed);
+  plant::WristFrame take_frame(double effector_theta) override;
+
+ private:
+  vision::WristCamera camera_;
+  const vision::Part& part_;
+  const CameraView& view_;
+  const plant::Arm& arm_;
+  std::uint64_t seed_;
+  std::optional<double> last_flash_;
 };
 
 }  // namespace workcell::sim

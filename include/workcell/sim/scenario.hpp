@@ -12,12 +12,14 @@
 #include <vector>
 
 #include "workcell/cell/conveyor.hpp"
+#include "workcell/cell/drift.hpp"
 #include "workcell/cell/workpiece.hpp"
 #include "workcell/control/controller.hpp"
 #include "workcell/plant/arm_factory.hpp"
 #include "workcell/plant/motion_controller.hpp"
 #include "workcell/vision/parts.hpp"
 #include "workcell/vision/station.hpp"
+#include "workcell/vision/wrist_camera.hpp"
 
 namespace workcell::sim {
 
@@ -55,7 +57,9 @@ struct PlantConfig {
   cell::WorkpieceConfig workpiece;
   plant::ArmConfig arm;
   plant::MotionControllerConfig motion_controller;  // the robot's own controller
-  double encoder_delay = 0.0;  // s the joint counters reach the controller late (transfer + computation)
+  double encoder_delay = 0.0;   // s the joint counters reach the controller late (transfer + computation)
+  cell::PartDriftConfig drift;  // the part's drift relative to the belt (appendix I)
+  std::optional<vision::WristCameraConfig> wrist_camera;  // absent: no camera on the wrist
 };
 
 struct SimulationConfig {

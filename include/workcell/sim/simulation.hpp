@@ -68,6 +68,7 @@ struct Summary {
   double frame_time_left = 0.0;          // t_if = l_f / v_c − t_it (2.1.1.2), s
   std::optional<TorqueSummary> torques;  // PUMA arms with counters and inertial data
   int frames = 0;
+  std::optional<control::DriftEvents> drift;  // with a wrist camera: its measurement
 };
 
 struct RunResult {
