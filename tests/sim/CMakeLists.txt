@@ -1,1 +1,1 @@
-workcell_test(sim_tests SOURCES scenario_test.cpp simulation_test.cpp puma_cell_test.cpp executive_test.cpp DEPENDS workcell_sim)
+workcell_test(sim_tests SOURCES scenario_test.cpp simulation_test.cpp puma_cell_test.cpp executive_test.cpp drift_correction_test.cpp DEPENDS workcell_sim)
