@@ -1,1 +1,1 @@
-workcell_test(cell_tests SOURCES conveyor_test.cpp DEPENDS workcell_cell)
+workcell_test(cell_tests SOURCES conveyor_test.cpp drift_test.cpp DEPENDS workcell_cell)
