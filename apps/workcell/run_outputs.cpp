@@ -134,6 +134,15 @@ void write_run_outputs(const fs::path& out, const sim::RunResult& run, bool quie
   if (s.sync_error)
     fmt::print("  synchronisation error (x): max {:.3f} mm, rms {:.3f} mm, final {:.3f} mm\n", s.sync_error->max * 1e3,
                s.sync_error->rms * 1e3, s.sync_error->final * 1e3);
+  if (s.drift && s.drift->estimate) {
+    const auto& e = *s.drift->estimate;
+    if (e.ok())
+      fmt::print("  wrist camera at t = {:.3f} s: drift ({:.2f}, {:.2f}) mm, {:.2f} deg{}\n", *s.drift->frame_time,
+                 e.translation_mm.x(), e.translation_mm.y(), e.rotation_rad * 180 / 3.14159265358979323846,
+                 run.scenario.controller.drift->apply ? ", corrected" : ", not corrected");
+    else
+      fmt::print("  wrist camera at t = {:.3f} s: {}\n", *s.drift->frame_time, vision::describe(e.refusal));
+  }
   fmt::print("  wrote {}\n", out.string());
 }
 
