@@ -9,6 +9,7 @@
 
 #include "workcell/config/reader.hpp"
 #include "workcell/control/cycle_task.hpp"
+#include "workcell/control/drift_task.hpp"
 #include "workcell/control/feedback_task.hpp"
 #include "workcell/control/task.hpp"
 #include "workcell/control/vision_task.hpp"
@@ -35,6 +36,8 @@ struct ControllerConfig {
   std::optional<FeedbackConfig> feedback;
   std::optional<robot::RobotModel> counter_model;
   std::optional<robot::RobotModel> feedback_model;
+  // The wrist camera's drift measurement and correction (appendix I.5).
+  std::optional<DriftCorrectionConfig> drift;
 
   // The timing the path model uses: the controller's, or zeros for the "delays ignored" controller.
   planning::ControllerTiming model_timing() const;
@@ -47,6 +50,7 @@ struct ControllerPorts {
   const plant::BeltSensor& belt;
   plant::CameraPort& camera;
   const plant::JointEncoderBoard* encoders = nullptr;  // needed by the feedback loop
+  plant::WristCameraPort* wrist_camera = nullptr;      // needed by the drift correction
 };
 
 // Where a task runs. Elsewhere (another thread or process, placement/): this controller does not
@@ -84,6 +88,7 @@ class Controller {
   // The channel the cycle task reads the reports of a vision task elsewhere from; null unless the
   // vision site is elsewhere.
   Channel<VisionReport>* vision_input() { return vision_site_ ? &*vision_site_ : nullptr; }
+  const DriftTask* drift() const { return drift_ ? &*drift_ : nullptr; }
   // The feedback results the path task uses: the task's output here, feedback_input() elsewhere;
   // null without the loop.
   const Channel<FeedbackSample>* feedback_results() const;
@@ -98,6 +103,7 @@ class Controller {
   std::optional<VisionTask> vision_;
   std::optional<Channel<VisionReport>> vision_site_;  // Site::elsewhere
   CycleTask cycle_;
+  std::optional<DriftTask> drift_;
   std::optional<FeedbackTask> feedback_;
   std::optional<Channel<FeedbackSample>> feedback_site_;  // Site::elsewhere
   std::vector<TaskSlot> slots_;
