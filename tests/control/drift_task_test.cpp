@@ -67,7 +67,7 @@ struct Bench {
       o.position = part_at_capture;
       o.theta = theta;
       o.identity = plant::PartName::of("ground-truth");
-      vision.publish({VisionReport::Stage::analysed, 0.0, 1, o, {}}, 0.0);
+      vision.publish({VisionReport::Stage::analysed, 0.0, 1, 1, o, {}}, 0.0);
     }
     for (int k = static_cast<int>(std::lround(from / kTau)); k * kTau < to; ++k) {
       const double t = k * kTau;
