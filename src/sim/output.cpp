@@ -98,6 +98,9 @@ nlohmann::ordered_json summary_json(const RunResult& run) {
                              {"peak", peaks}};
   }
   j["clipped_samples"] = s.clipped_samples;
+  // Only a run longer than output.trace_rows samples has its trace thinned, and says so.
+  if (run.trace.sample_stride > 1)
+    j["trace"] = {{"rows", run.trace.rows.size()}, {"sample_stride", run.trace.sample_stride}};
   const auto& mc = sc.plant.motion_controller;
   const auto& timing = sc.controller.timing;
   const auto& cycle = sc.controller.cycle;

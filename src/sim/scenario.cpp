@@ -317,11 +317,14 @@ Scenario read(config::Document& doc) {
         mm;
     c.sync_tolerance =
         sim->number_or("sync_tolerance_mm", c.sync_tolerance / mm, Range::between(0.01, 1000), "mm") * mm;
+    c.max_fine_steps = sim->integer_or("max_fine_steps", c.max_fine_steps, 1, std::int64_t{1} << 50);
+    c.max_memory_mb = sim->number_or("max_memory_mb", c.max_memory_mb, Range::between(1, 1e7), "MB");
   }
   if (auto out = root.optional_table("output")) {
     s.output.directory = out->string_or("directory", s.output.directory);
     s.output.html_report = out->boolean_or("html_report", true);
     s.output.settling_time = out->number_or("settling_time_s", 0.5, Range::between(0, 60), "s");
+    s.output.trace_rows = out->integer_or("trace_rows", s.output.trace_rows, 16, 10'000'000);
   }
   // The rules on the structs themselves, each reported at its key's line.
   for (auto& issue : validate(s)) {
@@ -403,6 +406,28 @@ std::vector<config::Issue> physical_issues(const Scenario& s) {
   return issues;
 }
 
+// A run that would take longer or more memory than its limits is refused before it starts, with
+// the estimate: a typo in max_time_s or fine_step_ms must not take the machine's memory.
+void size_issues(const Scenario& s, std::vector<config::Issue>& issues) {
+  const auto size = estimate_run_size(s);
+  const auto& sim = s.simulation;
+  const auto what =
+      fmt::format("the run may take up to {} fine steps (max_time_s = {:g} s over a fine step of {:g} ms) "
+                  "and {} samples, about {:.0f} MB",
+                  size.fine_steps, sim.max_time, size.fine_step / ms, size.samples, size.memory_mb);
+  const auto fail = [&](std::string message) {
+    issues.push_back({{}, 0, "simulation.max_time_s", std::move(message)});
+  };
+  if (size.fine_steps > sim.max_fine_steps)
+    fail(fmt::format("{}: more than simulation.max_fine_steps = {}; shorten max_time_s, lengthen "
+                     "motion_controller.fine_step_ms, or raise simulation.max_fine_steps to run it anyway",
+                     what, sim.max_fine_steps));
+  else if (size.memory_mb > sim.max_memory_mb)
+    fail(fmt::format("{}: more than simulation.max_memory_mb = {:g}; shorten max_time_s, lengthen "
+                     "controller.sample_period_ms, or raise simulation.max_memory_mb to run it anyway",
+                     what, sim.max_memory_mb));
+}
+
 }  // namespace
 
 std::vector<config::Issue> validate(const Scenario& s) {
@@ -431,7 +456,30 @@ std::vector<config::Issue> validate(const Scenario& s) {
   if (!(s.simulation.max_time > 0.0) || !std::isfinite(s.simulation.max_time))
     fail("simulation.max_time_s", "must be a finite number > 0");
   for (auto& issue : physical_issues(s)) issues.push_back(std::move(issue));
+  if (issues.empty()) size_issues(s, issues);  // the estimate needs sound steps
   return issues;
+}
+
+RunSize estimate_run_size(const Scenario& s) {
+  const double tau_s = s.controller.timing.sample_period;
+  const double substeps = std::max(1.0, std::round(tau_s / s.simulation.fine_step));
+  const double max_time = s.simulation.max_time;
+  RunSize size;
+  size.fine_step = tau_s / substeps;
+  // Doubles: an absurd run's counts are far beyond an integer's range before they are clamped.
+  const double fine_steps = std::ceil(max_time / size.fine_step) + 1, samples = std::ceil(max_time / tau_s) + 1;
+  constexpr double kLimit = 9e18;
+  size.fine_steps = static_cast<std::int64_t>(std::min(fine_steps, kLimit));
+  size.samples = static_cast<std::int64_t>(std::min(samples, kLimit));
+  // A trace row: its values (13 columns, 3 for feedback, up to 25 for a PUMA and 6 for its torques)
+  // and the vector's own bytes. A sample of a PUMA's counters: the registers and their time, and,
+  // while the torques are computed, four joint vectors (position, velocity, acceleration, torque).
+  const bool joints = s.plant.arm.has_joints();
+  const double columns = 13 + (s.controller.feedback ? 3 : 0) + (joints ? 31 : 0);
+  const double row_bytes = 8 * columns + 64, counter_bytes = joints ? 12 + 8 + 4 * 48 : 0;
+  const double rows = std::min(samples, static_cast<double>(s.output.trace_rows));
+  size.memory_mb = (rows * row_bytes + samples * counter_bytes) / 1e6;
+  return size;
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {

@@ -26,35 +26,11 @@ std::size_t Trace::column(std::string_view name) const {
 
 namespace {
 
-SyncErrorStats error_stats(const Trace& trace, double from) {
-  SyncErrorStats st;
-  const auto col = trace.column("sync_error_x_mm");
-  double sum = 0, sum2 = 0, lo = 0, hi = 0;
-  for (const auto& r : trace.rows) {
-    if (r.time < from || std::string_view(r.phase) != "synchronise") continue;
-    const double e = r.values[col] * 1e-3;
-    if (st.samples == 0) lo = hi = e;
-    lo = std::min(lo, e);
-    hi = std::max(hi, e);
-    st.max = std::max(st.max, std::abs(e));
-    sum += e;
-    sum2 += e * e;
-    st.final = e;
-    ++st.samples;
-  }
-  if (st.samples > 0) {
-    st.mean = sum / st.samples;
-    st.rms = std::sqrt(sum2 / st.samples);
-    st.peak_to_peak = hi - lo;
-  }
-  return st;
-}
-
-// Appends tau1_thesis_nm … tau6_thesis_nm to the trace, computed from the counter readings, and
-// sums them up around the interception.
+// Appends tau1_thesis_nm … tau6_thesis_nm to the trace, computed from every sample's counter
+// readings, and sums them up around the interception.
 std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Joints& counter_start,
-                                            const std::vector<robot::CounterRegisters>& registers, Trace& trace,
-                                            const Summary& sum) {
+                                            const std::vector<robot::CounterRegisters>& registers,
+                                            const std::vector<double>& times, Trace& trace, const Summary& sum) {
   const auto& model = s.plant.arm.model;
   if (!model || !model->links || registers.size() < 2) return std::nullopt;
   robot::DynamicsOptions options;
@@ -70,13 +46,14 @@ std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Join
     out.window_from = *sum.interception_time - 0.3;
     out.window_to = sum.sync_start_time.value_or(*sum.interception_time) + 0.3;
   }
-  for (std::size_t i = 0; i < trace.rows.size(); ++i) {
+  const auto stride = static_cast<std::size_t>(trace.sample_stride);
+  for (std::size_t i = 0; i < result.torque.size(); ++i) {
     const auto& tau = result.torque[i];
-    for (int j = 0; j < 6; ++j) {
-      trace.rows[i].values.push_back(tau[j]);
+    if (i % stride == 0 && i / stride < trace.rows.size())
+      for (int j = 0; j < 6; ++j) trace.rows[i / stride].values.push_back(tau[j]);
+    for (int j = 0; j < 6; ++j)
       out.peak[static_cast<std::size_t>(j)] = std::max(out.peak[static_cast<std::size_t>(j)], std::abs(tau[j]));
-    }
-    const double t = trace.rows[i].time;
+    const double t = times[i];
     if (t >= out.window_from && t <= out.window_to && std::abs(tau[0]) > std::abs(out.joint1_transient))
       out.joint1_transient = tau[0];
   }
@@ -146,6 +123,44 @@ void Recorder::fine_step(double t, const PlantTruth& truth) {
   if (sync_start_ && !sync_start_point_ && t >= *sync_start_ - 1e-12) sync_start_point_ = truth.effector;
 }
 
+void Recorder::keep(Trace::Row row) {
+  auto& trace = result_.trace;
+  const std::int64_t sample = samples_++;
+  if (sample % trace.sample_stride != 0) return;
+  if (static_cast<std::int64_t>(trace.rows.size()) >= scenario_.output.trace_rows) {
+    // Full: keep every second row (samples 0, 2·stride, 4·stride, …) and every second sample from now.
+    std::size_t kept = 1;  // row 0 stays where it is
+    for (std::size_t i = 2; i < trace.rows.size(); i += 2) trace.rows[kept++] = std::move(trace.rows[i]);
+    trace.rows.resize(kept);
+    trace.sample_stride *= 2;
+    if (sample % trace.sample_stride != 0) return;
+  }
+  trace.rows.push_back(std::move(row));
+}
+
+void Recorder::add_error(double e) {
+  auto& a = error_;
+  auto& st = a.stats;
+  if (st.samples == 0) a.lo = a.hi = e;
+  a.lo = std::min(a.lo, e);
+  a.hi = std::max(a.hi, e);
+  st.max = std::max(st.max, std::abs(e));
+  a.sum += e;
+  a.sum2 += e * e;
+  st.final = e;
+  ++st.samples;
+}
+
+SyncErrorStats Recorder::error_stats() const {
+  auto st = error_.stats;
+  if (st.samples > 0) {
+    st.mean = error_.sum / st.samples;
+    st.rms = std::sqrt(error_.sum2 / st.samples);
+    st.peak_to_peak = error_.hi - error_.lo;
+  }
+  return st;
+}
+
 bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double> arm_values,
                       const robot::CounterRegisters* registers) {
   const auto& cycle = controller_.cycle();
@@ -177,8 +192,16 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
     row.values.push_back(f && f->value.active ? f->value.output * 1e3 : 0.0);
   }
   row.values.insert(row.values.end(), arm_values.begin(), arm_values.end());
-  result_.trace.rows.push_back(std::move(row));
-  if (registers) registers_.push_back(*registers);
+  keep(std::move(row));
+  if (registers) {
+    registers_.push_back(*registers);
+    register_times_.push_back(t);
+  }
+  // The error statistics start once the effector has synchronised and settled (the same
+  // sync_error_x_mm value as the row's).
+  if (sync_start_ && status.phase == control::CyclePhase::synchronise &&
+      t >= *sync_start_ + scenario_.output.settling_time)
+    add_error((effector.x() - target.x()) * 1e3 * 1e-3);
 
   // Run on until the robot has come to rest after the cycle ended (τa plus two samples).
   const auto phase = cycle.phase();
@@ -216,12 +239,11 @@ RunResult Recorder::finish(const PlantDetails& details, const std::optional<robo
     // (4.58), (4.59): the work is done from where synchronisation starts (B for MT, C for RT)
     // to the downstream limit.
     sum.productive_space = s.controller.cycle.envelope.downstream_limit - sync_start_point_->x();
-    const auto stats = error_stats(trace, *sum.sync_start_time + s.output.settling_time);
-    if (stats.samples > 0) sum.sync_error = stats;
+    if (error_.stats.samples > 0) sum.sync_error = error_stats();
   }
   if (sum.sync_start_time && ev.return_time)
     sum.sync_end_time = *ev.return_time + s.plant.motion_controller.preparatory_delay;
-  if (counter_start) sum.torques = thesis_torques(s, *counter_start, registers_, trace, sum);
+  if (counter_start) sum.torques = thesis_torques(s, *counter_start, registers_, register_times_, trace, sum);
   if (ev.detect_time && ev.done_time) sum.cycle_time = *ev.done_time + tau_a_ - *ev.detect_time;
 
   if (ev.fault) {

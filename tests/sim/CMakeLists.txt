@@ -1,1 +1,2 @@
-workcell_test(sim_tests SOURCES scenario_test.cpp simulation_test.cpp puma_cell_test.cpp executive_test.cpp DEPENDS workcell_sim)
+workcell_test(sim_tests SOURCES scenario_test.cpp simulation_test.cpp puma_cell_test.cpp executive_test.cpp
+              run_size_test.cpp DEPENDS workcell_sim)

@@ -1,5 +1,6 @@
 #pragma once
-// The record of a run: one trace row per sample and the summary, from the controller's status and
+// The record of a run: one trace row per sample (thinned to at most output.trace_rows rows, so a
+// long run's record stays small: docs/formats.md) and the summary, from the controller's status and
 // events and the plant's truth. The same for a run in one process and for a controller whose plant
 // is behind a link (the cell emulator then sends its truth beside the sensor data).
 #include <optional>
@@ -31,11 +32,23 @@ class Recorder {
   RunResult finish(const PlantDetails& details, const std::optional<robot::Joints>& counter_start);
 
  private:
+  // Adds a sample's row to the trace, thinning it when it is full (output.trace_rows).
+  void keep(Trace::Row row);
+  void add_error(double e);  // m, a synchronisation sample after settling
+  SyncErrorStats error_stats() const;
+
   const Scenario scenario_;
   const control::Controller& controller_;
   const double tau_a_, dt_;
   RunResult result_;
+  std::int64_t samples_ = 0;                        // sample periods recorded so far
   std::vector<robot::CounterRegisters> registers_;  // one reading per sample, for the torques
+  std::vector<double> register_times_;              // s, when each was read
+  // The synchronisation error's statistics, summed as the samples come (the trace may be thinned).
+  struct ErrorSums {
+    double sum = 0, sum2 = 0, lo = 0, hi = 0;
+    SyncErrorStats stats;
+  } error_;
   bool capture_seen_ = false;
   std::optional<double> interception_time_, end_time_;
   std::optional<double> interception_miss_;

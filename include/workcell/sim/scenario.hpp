@@ -65,12 +65,18 @@ struct SimulationConfig {
   // interception point when it reaches it, and |e| within sync_tolerance after settling.
   double interception_tolerance = 0.005;  // m
   double sync_tolerance = 0.002;          // m
+  // A run larger than these is refused before it starts (docs/scenario.md, "The size of a run").
+  std::int64_t max_fine_steps = 10'000'000;
+  double max_memory_mb = 256;
 };
 
 struct OutputConfig {
   std::string directory = "out";
   bool html_report = true;
   double settling_time = 0.5;  // s after synchronisation start before the error statistics begin
+  // The trace keeps at most this many rows: past it, every second row is dropped and only every
+  // second sample is kept from then on (docs/formats.md, trace.csv).
+  std::int64_t trace_rows = 32768;
 };
 
 // The controller starts with the robot at its home: the plant's arm starts there.
@@ -83,6 +89,15 @@ struct Scenario {
   SimulationConfig simulation;
   OutputConfig output;
 };
+
+// What a run may need at most: it is refused beyond simulation.max_fine_steps or max_memory_mb.
+struct RunSize {
+  double fine_step = 0;         // s, the one used: τs / round(τs / motion_controller.fine_step_ms)
+  std::int64_t fine_steps = 0;  // max_time_s over the fine step
+  std::int64_t samples = 0;     // max_time_s over τs
+  double memory_mb = 0;         // the record's estimate: the trace (at most output.trace_rows rows) and the counters
+};
+RunSize estimate_run_size(const Scenario& scenario);
 
 // Every problem of the controller's and the plant's structs, keyed by scenario key (line 0): what
 // experiments and tuning check after editing a scenario.

@@ -16,9 +16,11 @@
 
 namespace workcell::sim {
 
-// One row per sample period τs. Column meanings and units: docs/formats.md.
+// One row per sample period τs, or per sample_stride of them in a run longer than
+// output.trace_rows samples. Column meanings and units: docs/formats.md.
 struct Trace {
   std::vector<std::string> columns;  // after the two leading columns time_s and phase
+  std::int64_t sample_stride = 1;    // row i is sample i·sample_stride: a power of two
   struct Row {
     double time = 0.0;
     const char* phase = "";
