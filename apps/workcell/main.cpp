@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
                                        "Folder with robots/ and data/ (default: $WORKCELL_DATA_DIR, then "
                                        "../share/workcell beside the binary)")
       ->type_name("DIR");
+  const auto use_any_path = [](std::int64_t) { workcell::config::set_any_path(true); };
+  app.add_flag_function("--any-path", use_any_path,
+                        "Let files named inside scenarios and cells (robot.model, vision.parts_file) lie outside the "
+                        "data directory and the naming file's folder");
   workcell::cli::register_simulate_command(app);
   workcell::cli::register_robot_command(app);
   workcell::cli::register_vision_command(app);

@@ -39,11 +39,24 @@ struct ProcessDataDirectory {
   std::mutex mutex;
   std::optional<fs::path> option;
   std::optional<DataDirectory> found;
+  bool any_path = false;
 };
 
 ProcessDataDirectory& process_data_directory() {
   static ProcessDataDirectory state;
   return state;
+}
+
+// `path` is `folder` or lies below it; both already resolved.
+bool lies_in(const fs::path& path, const fs::path& folder) {
+  const auto relative = path.lexically_relative(folder);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  auto r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? fs::absolute(p).lexically_normal() : r;
 }
 
 }  // namespace
@@ -95,6 +108,35 @@ DataDirectory data_directory() {
   const std::lock_guard lock(state.mutex);
   if (!state.found) state.found = find_data_directory(process_data_sources(state.option));
   return *state.found;
+}
+
+void set_any_path(bool allowed) {
+  auto& state = process_data_directory();
+  const std::lock_guard lock(state.mutex);
+  state.any_path = allowed;
+}
+
+fs::path resolve_named_file(const fs::path& naming_file, std::string_view value) {
+  if (value.empty()) throw std::invalid_argument("an empty path names no file");
+  const fs::path folder = naming_file.parent_path();
+  const fs::path file = fs::path(value).is_absolute() ? fs::path(value) : folder / value;
+  {
+    auto& state = process_data_directory();
+    const std::lock_guard lock(state.mutex);
+    if (state.any_path) return file;
+  }
+  const auto where = resolved(file), own = resolved(folder.empty() ? fs::path(".") : folder);
+  if (lies_in(where, own)) return file;
+  std::string data = "no data directory";
+  try {
+    const auto dir = resolved(data_directory().path);
+    if (lies_in(where, dir)) return file;
+    data = "the data directory " + dir.string();
+  } catch (const std::runtime_error&) {
+  }
+  throw std::invalid_argument(fmt::format("\"{}\" is {}, outside {} and {} (the folder of the file naming it); "
+                                          "workcell --any-path allows it",
+                                          value, where.string(), data, own.string()));
 }
 
 }  // namespace workcell::config

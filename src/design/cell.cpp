@@ -85,7 +85,7 @@ Station read_station(config::Table& root, Cell& c) {
   Station station{detector_offset_mm * mm, std::nullopt};
   double processing_ms = 29.3, matching_ms = 15;
   bool camera = false;
-  std::filesystem::path parts_file;
+  std::string parts_file;
   if (auto task = root.optional_table("vision")) {
     processing_ms = task->number_or("processing_ms_per_frame", processing_ms, Range::between(0, 10000), "ms");
     matching_ms = task->number_or("matching_ms", matching_ms, Range::between(0, 10000), "ms");
@@ -96,7 +96,9 @@ Station read_station(config::Table& root, Cell& c) {
   c.vision.matching_time = matching_ms * ms;
   if (!camera) return station;
   try {
-    station.parts = vision::PartsLibrary::load(parts_file.empty() ? vision::PartsLibrary::default_file() : parts_file);
+    station.parts = vision::PartsLibrary::load_named(c.source, parts_file);
+  } catch (const std::invalid_argument& e) {
+    root.optional_table("vision")->fail("parts_file", e.what());
   } catch (const config::Error& e) {
     for (const auto& issue : e.issues()) root.fail("vision", issue.to_string());
   }

@@ -89,17 +89,35 @@ Joints WristCoupling::couple(const Joints& joint, const Joints& start) const {
 
 std::filesystem::path robots_directory() { return config::data_directory().path / "robots"; }
 
+namespace {
+
+// "puma560" rather than "puma560.toml" or "robots/puma560.toml".
+bool is_robot_name(std::string_view name_or_path) {
+  const std::filesystem::path as_path(name_or_path);
+  return !name_or_path.empty() && as_path.filename() == as_path && as_path.extension() != ".toml";
+}
+
+// The robot file of that name in `directory`, or an error saying there is none.
+std::filesystem::path robot_of_name(std::string_view name, const std::filesystem::path& directory) {
+  std::error_code ec;
+  const auto candidate = directory / (std::string(name) + ".toml");
+  if (is_robot_name(name) && std::filesystem::is_regular_file(candidate, ec)) return candidate;
+  throw std::invalid_argument("robot \"" + std::string(name) + "\": no such file, and no robot of that name in " +
+                              directory.string());
+}
+
+}  // namespace
+
 std::filesystem::path resolve_robot(std::string_view name_or_path, const std::filesystem::path& directory) {
   const std::filesystem::path as_path(name_or_path);
   std::error_code ec;
   if (std::filesystem::is_regular_file(as_path, ec)) return as_path;
-  const bool looks_like_name = !name_or_path.empty() && as_path.filename() == as_path && as_path.extension() != ".toml";
-  if (looks_like_name) {
-    const auto candidate = directory / (std::string(name_or_path) + ".toml");
-    if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
-  }
-  throw std::invalid_argument("robot \"" + std::string(name_or_path) +
-                              "\": no such file, and no robot of that name in " + directory.string());
+  return robot_of_name(name_or_path, directory);
+}
+
+std::filesystem::path resolve_named_robot(std::string_view name_or_path, const std::filesystem::path& naming_file) {
+  if (is_robot_name(name_or_path)) return robot_of_name(name_or_path, robots_directory());
+  return config::resolve_named_file(naming_file, name_or_path);
 }
 
 }  // namespace workcell::robot

@@ -68,11 +68,13 @@ void read_camera(config::Table& root, Scenario& s) {
     p.vision_source = v->choice_or("source", "ground-truth", {"ground-truth", "camera"}) == "camera"
                           ? VisionSource::camera
                           : VisionSource::ground_truth;
-    const auto parts_file = v->string_or("parts_file", vision::PartsLibrary::default_file().string());
+    const auto parts_file = v->string_or("parts_file", "");  // "": the data directory's
     p.station = std::make_shared<const vision::StationConfig>(vision::read_station_config(*v));
     if (p.vision_source == VisionSource::camera) {
       try {
-        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(parts_file));
+        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load_named(s.source, parts_file));
+      } catch (const std::invalid_argument& e) {
+        v->fail("parts_file", e.what());
       } catch (const config::Error& e) {
         for (const auto& issue : e.issues()) root.fail("vision", issue.to_string());
       }
@@ -121,15 +123,16 @@ void read_workpiece(config::Table w, Scenario& s) {
                                      detector_x / mm, (p.start_x + p.leading_extent) / mm));
 }
 
-// A robot file by name or path, with `tool_mm` appended to its tool transform; loaded only when
-// the arm needs it, but its keys are always read so a scenario can switch arms with --set.
-std::optional<robot::RobotModel> read_robot_model(config::Table& r, std::string_view name_key,
+// A robot file by name or path (from the scenario's folder), with `tool_mm` appended to its tool
+// transform; loaded only when the arm needs it, but its keys are always read so a scenario can
+// switch arms with --set.
+std::optional<robot::RobotModel> read_robot_model(config::Table& r, const Scenario& s, std::string_view name_key,
                                                   std::string_view fallback, std::string_view tool_key, bool needed) {
   const std::string name = r.string_or(name_key, fallback);
   const auto tool = r.optional_numbers(tool_key, 3, Range::between(-2000, 2000), "mm");
   if (!needed) return std::nullopt;
   try {
-    auto model = robot::load_robot(robot::resolve_robot(name));
+    auto model = robot::load_robot(robot::resolve_named_robot(name, s.source));
     if (tool)
       model.tool = model.tool * robot::Pose{robot::Mat3::Identity(), Vec3((*tool)[0], (*tool)[1], (*tool)[2]) * mm};
     return model;
@@ -146,9 +149,9 @@ void read_robot(config::Table r, Scenario& s) {
              : kind == "dynamic" ? plant::ArmKind::dynamic
                                  : plant::ArmKind::cartesian_point;
   const bool joints = arm.has_joints();
-  arm.model = read_robot_model(r, "model", "puma560", "tool_mm", joints);
+  arm.model = read_robot_model(r, s, "model", "puma560", "tool_mm", joints);
   arm.controller_model =
-      read_robot_model(r, "controller_model", r.string_or("model", "puma560"), "controller_tool_mm", joints);
+      read_robot_model(r, s, "controller_model", r.string_or("model", "puma560"), "controller_tool_mm", joints);
   // The counter board is described by the motion controller's nominal model: it is the controller's.
   s.controller.counter_model = arm.controller_model;
   try {
@@ -274,7 +277,7 @@ void read_feedback(config::Table& root, Scenario& s) {
   // appendix H, whose ±0.5 mm the loop then cannot see (4.4.3.2 (b)).
   const bool use_own = !f->has("model");
   auto& controller = s.controller;
-  controller.feedback_model = read_robot_model(*f, "model", "puma560", "tool_mm", enabled && !use_own);
+  controller.feedback_model = read_robot_model(*f, s, "model", "puma560", "tool_mm", enabled && !use_own);
   if (enabled && use_own) controller.feedback_model = s.plant.arm.model;
   if (enabled) controller.feedback = c;
 }

@@ -119,4 +119,52 @@ TEST_F(DataDirectoryCli, TheBinaryHonoursTheOptionThenTheVariable) {
   EXPECT_EQ(option_first.status, 0) << option_first.err;
 }
 
+// Files named inside other files: taken from the naming file's folder, kept inside it or the data
+// directory (this test binary's: the source tree).
+class NamedFile : public ::testing::Test {
+ protected:
+  NamedFile() {
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "cell" / "arms");
+    fs::create_directories(root_ / "outside");
+  }
+  ~NamedFile() override {
+    workcell::config::set_any_path(false);
+    fs::remove_all(root_);
+  }
+  static std::string refusal(const fs::path& naming, std::string_view value) {
+    try {
+      workcell::config::resolve_named_file(naming, value);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return {};
+  }
+  const fs::path root_ = fs::temp_directory_path() / "workcell-named-file-test";
+  const fs::path scenario_ = root_ / "cell" / "scenario.toml";
+};
+
+TEST_F(NamedFile, IsTakenFromTheNamingFilesFolder) {
+  EXPECT_EQ(workcell::config::resolve_named_file(scenario_, "arms/a.toml"), root_ / "cell" / "arms" / "a.toml");
+  EXPECT_EQ(workcell::config::resolve_named_file(scenario_, (root_ / "cell" / "b.toml").string()),
+            root_ / "cell" / "b.toml");
+  EXPECT_EQ(refusal(scenario_, "arms/../c.toml"), "");
+}
+
+TEST_F(NamedFile, MayNotLeaveTheFolderOrTheDataDirectory) {
+  EXPECT_THAT(refusal(scenario_, "../outside/a.toml"),
+              HasSubstr("\"../outside/a.toml\" is " + (fs::weakly_canonical(root_) / "outside" / "a.toml").string() +
+                        ", outside the data directory "));
+  EXPECT_THAT(refusal(scenario_, "/etc/passwd"), HasSubstr("\"/etc/passwd\" is /etc/passwd, outside"));
+  EXPECT_THAT(refusal(scenario_, ""), HasSubstr("an empty path names no file"));
+  // A symbolic link inside that leads outside is where it leads.
+  fs::create_directory_symlink(root_ / "outside", root_ / "cell" / "link");
+  EXPECT_THAT(refusal(scenario_, "link/a.toml"), HasSubstr("outside the data directory"));
+  // The data directory's own files are allowed by any path that reaches them.
+  const auto robots = fs::path(WORKCELL_SOURCE_DIR) / "robots" / "puma560.toml";
+  EXPECT_EQ(refusal(scenario_, fs::relative(robots, scenario_.parent_path()).string()), "");
+  workcell::config::set_any_path(true);
+  EXPECT_EQ(refusal(scenario_, "../outside/a.toml"), "");
+}
+
 }  // namespace

@@ -45,4 +45,14 @@ void set_data_directory_option(std::filesystem::path dir);
 // This process's data directory, found on first use and kept.
 DataDirectory data_directory();
 
+// Whether a file named inside another (a scenario's robot.model, vision.parts_file) may lie anywhere:
+// workcell --any-path. By default it must lie inside the data directory or the naming file's folder.
+void set_any_path(bool allowed);
+
+// The file `value` names inside `naming_file`: a relative path is taken from the naming file's
+// folder, not the current directory. Unless set_any_path(true), it must lie (symbolic links and ..
+// resolved) inside the data directory or the naming file's folder. Throws std::invalid_argument
+// saying where it points and where it may; whether it exists is the reader's to say.
+std::filesystem::path resolve_named_file(const std::filesystem::path& naming_file, std::string_view value);
+
 }  // namespace workcell::config

@@ -104,5 +104,8 @@ std::filesystem::path robots_directory();
 // NAME is a path to a TOML file, or the name of a file in `directory` (without ".toml").
 std::filesystem::path resolve_robot(std::string_view name_or_path,
                                     const std::filesystem::path& directory = robots_directory());
+// The same for a robot named inside a file (a scenario's robot.model): a path is taken from that
+// file's folder and kept inside the data directory or that folder (config::resolve_named_file).
+std::filesystem::path resolve_named_robot(std::string_view name_or_path, const std::filesystem::path& naming_file);
 
 }  // namespace workcell::robot
