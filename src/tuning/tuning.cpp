@@ -52,8 +52,23 @@ double oscillation_period(const std::vector<double>& e, double mean, double samp
   return best_value > 0.0 ? static_cast<double>(best) * sample_period : 0.0;
 }
 
+// A trial's run must have synchronised: without it there is no loop to watch, whatever the gains.
 Trial trial(const sim::Scenario& base, const feedback::PidGains& gains) {
-  return {gains, response(sim::simulate(with_gains(base, gains)))};
+  const auto run = sim::simulate(with_gains(base, gains));
+  if (!run.summary.sync_start_time)
+    throw std::runtime_error(fmt::format("{}: the cycle never synchronised with the part (status {}: {}): there is "
+                                         "no feedback loop to tune",
+                                         base.source, run.summary.status, run.summary.reason));
+  return {gains, response(run)};
+}
+
+// Whether the belt ever runs forward: the part must reach the detector for there to be a cycle.
+bool belt_runs(const cell::ConveyorConfig& c) {
+  const bool nominal_holds =
+      c.profile != cell::ConveyorConfig::Profile::steps || c.steps.empty() || c.steps.front().time > 0.0;
+  if (nominal_holds && c.nominal_speed > 0.0) return true;
+  if (c.profile != cell::ConveyorConfig::Profile::steps) return false;
+  return std::ranges::any_of(c.steps, [](const cell::SpeedStep& st) { return st.speed > 0.0; });
 }
 
 // Oscillates without decaying.
@@ -95,6 +110,10 @@ Response response(const sim::RunResult& run) {
 }
 
 sim::Scenario with_gains(const sim::Scenario& base, const feedback::PidGains& gains) {
+  if (!belt_runs(base.plant.conveyor))
+    throw config::Error({config::Issue{base.source, 0, "conveyor.speed_mm_s",
+                                       "tuning closes the feedback loop while the robot follows a part on the belt: "
+                                       "a belt that never runs brings no part to follow"}});
   sim::Scenario s = base;
   auto& controller = s.controller;
   if (!controller.feedback) {

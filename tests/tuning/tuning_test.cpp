@@ -1,10 +1,12 @@
 #include "workcell/tuning/tuning.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "workcell/config/reader.hpp"
 
 using namespace workcell;
 
@@ -42,7 +44,45 @@ TEST(Tuning, TrialAndErrorHalvesTheOscillatingGain) {
   EXPECT_GE(r.chosen.td, 0.0);
 }
 
+TEST(Tuning, AStoppedBeltIsRefusedBeforeAnyRun) {
+  for (const auto& o : std::vector<std::vector<std::string>>{
+           {"conveyor.speed_mm_s=0"}, {"conveyor.profile=steps", "conveyor.steps=[{time_s = 0, speed_mm_s = 0}]"}}) {
+    try {
+      tuning::tune_continuous_cycle(thesis(o));
+      FAIL() << "tuned on a stopped belt";
+    } catch (const config::Error& e) {
+      ASSERT_EQ(e.issues().size(), 1u);
+      EXPECT_EQ(e.issues()[0].key, "conveyor.speed_mm_s");
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("a belt that never runs brings no part to follow"));
+    }
+  }
+  // A belt that starts later is not stopped.
+  EXPECT_NO_THROW(tuning::with_gains(
+      thesis({"conveyor.speed_mm_s=0", "conveyor.profile=steps", "conveyor.steps=[{time_s = 1, speed_mm_s = 100}]"}),
+      {0.5, INFINITY, 0.0}));
+}
+
+TEST(Tuning, ACycleThatNeverSynchronisesIsNamedNotBlamedOnTheGain) {
+  // Refused (appendix D: the robot cannot catch the part): the first trial says so.
+  try {
+    tuning::tune_trial_and_error(
+        thesis({"path.robot_speed_mm_s=60", "conveyor.speed_mm_s=150", "robot.home_mm=[210, 420, 250]"}));
+    FAIL() << "tuned a refused cycle";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("the cycle never synchronised with the part (status refused: "));
+    EXPECT_THAT(e.what(), ::testing::Not(::testing::HasSubstr("Kc")));
+  }
+}
+
 using TuningCli = test::CliTest;
+
+TEST_F(TuningCli, AStoppedBeltIsInvalidInput) {
+  const auto r = run(std::string("tune ") + WORKCELL_SOURCE_DIR +
+                     "/scenarios/thesis-cell-100.toml --set conveyor.speed_mm_s=0 --json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("conveyor.speed_mm_s: tuning closes the feedback loop"));
+  EXPECT_EQ(r.out, "");
+}
 
 TEST_F(TuningCli, PrintsTheJsonTheIssueNames) {
   const auto r = run(std::string("tune ") + WORKCELL_SOURCE_DIR + "/scenarios/thesis-cell-100.toml --json");

@@ -22,7 +22,8 @@ struct Response {
 Response response(const sim::RunResult& run);
 
 // The scenario with its feedback gains replaced (the loop enabled with the scenario's timing, or the
-// defaults when it has none). Throws config::Error when the scenario's arm cannot close the loop.
+// defaults when it has none). Throws config::Error when the scenario's arm cannot close the loop or its
+// belt never runs.
 sim::Scenario with_gains(const sim::Scenario& base, const feedback::PidGains& gains);
 
 struct Trial {
