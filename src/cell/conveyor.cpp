@@ -33,9 +33,10 @@ void Conveyor::advance(double t_next) {
   }
   const double base = profile_speed(t_next);
   double target = base * (1.0 + regulation_);
-  if (base > 0.0 && config_.ripple_amplitude > 0.0)
+  if (base != 0.0 && config_.ripple_amplitude > 0.0)
     target += config_.ripple_amplitude * std::sin(2.0 * std::numbers::pi * t_next / config_.ripple_period);
-  target = std::max(target, 0.0);  // the belt does not run backwards
+  // The ripple and the regulation error do not turn the belt round: only the profile does.
+  target = base < 0.0 ? std::min(target, 0.0) : std::max(target, 0.0);
   const double dv_max = config_.max_acceleration * dt;
   const double v_next = speed_ + std::clamp(target - speed_, -dv_max, dv_max);
   position_ += 0.5 * (speed_ + v_next) * dt;

@@ -146,6 +146,22 @@ void CycleTask::step(const Release& release) {
            Vec3(static_cast<double>(counts - observation_->belt_counts) * belt_.resolution(), 0.0, 0.0);
   }
 
+  // A belt running backwards takes the part away from every path planned: give up (before moving,
+  // a refusal) and go back, rather than chase it.
+  const bool tracking = phase_ == CyclePhase::wait || phase_ == CyclePhase::intercept ||
+                        phase_ == CyclePhase::transition || phase_ == CyclePhase::synchronise;
+  if (tracking && belt_speed < 0.0) {
+    Reason why{Reason::Code::belt_reversed};
+    why.values = {belt_speed, now};
+    if (events_.track_start_time) {
+      events_.abort_reason = why;
+      finish_with(CyclePhase::ret, now);
+    } else {
+      events_.refusal = why;
+      phase_ = CyclePhase::refused;
+    }
+  }
+
   Vec3 increment = Vec3::Zero();
   // Schemes 2 and 3 move to the waiting position while the part is detected and analysed.
   const bool pre_position = (config_.scheme == ControlScheme::wait_at_limit && phase_ <= CyclePhase::analyse) ||

@@ -18,6 +18,10 @@ std::string describe(const Reason& r, std::string_view plant_detail) {
     case Reason::Code::robot_refused_increment:
       return fmt::format("robot refused the increment: {}", plant::describe(r.alter));
     case Reason::Code::robot_fault: return fmt::format("robot: {}", plant_detail.empty() ? "fault" : plant_detail);
+    case Reason::Code::belt_reversed:
+      return fmt::format("the belt ran backwards ({:.1f} mm/s measured at t = {:.3f} s): the part's path is no longer "
+                         "the one planned, so the robot stopped following it and went back",
+                         r.values[0] * 1e3, r.values[1]);
   }
   return "unknown reason";
 }

@@ -32,7 +32,8 @@ void read_conveyor(config::Table t, Scenario& s) {
     if (steps.empty()) t.fail("steps", "profile \"steps\" needs at least one {time_s, speed_mm_s} entry");
     for (auto& st : steps) {
       const double time = st.number("time_s", Range::between(0, kMaxRunTime), "s");
-      const double speed = st.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
+      // Negative: the belt reverses (the controller gives the cycle up, docs/scenario.md).
+      const double speed = st.number("speed_mm_s", Range::between(-2000, 2000), "mm/s") * mm;
       if (!c.steps.empty() && time <= c.steps.back().time) st.fail("time_s", "steps must be in increasing time order");
       c.steps.push_back({time, speed});
     }
@@ -351,18 +352,20 @@ std::vector<config::Issue> physical_issues(const Scenario& s) {
   };
   const auto& p = s.plant;
   const auto& c = p.conveyor;
-  // The speeds the belt runs at: the nominal one and every step's; a stopped belt does not ripple.
+  // The speeds the belt runs at, either way: the nominal one and every step's; a stopped belt does
+  // not ripple.
   std::vector<double> running;
   if (c.nominal_speed > 0) running.push_back(c.nominal_speed);
   if (c.profile == cell::ConveyorConfig::Profile::steps)
     for (const auto& st : c.steps)
-      if (st.speed > 0) running.push_back(st.speed);
+      if (st.speed != 0) running.push_back(std::abs(st.speed));
   double fastest = 0;  // m/s: the profile's top speed with the ripple and three sigmas of regulation
   if (!running.empty()) {
     const double slowest = *std::ranges::min_element(running);
     if (c.ripple_amplitude >= slowest)
       fail("conveyor.ripple_amplitude_mm_s",
-           fmt::format("must be less than the belt's slowest running speed, {:g} mm/s: the belt cannot run backwards",
+           fmt::format("must be less than the belt's slowest running speed, {:g} mm/s: the ripple cannot turn the belt "
+                       "round",
                        slowest / mm));
     fastest = *std::ranges::max_element(running) * (1 + 3 * c.regulation_error) + c.ripple_amplitude;
   }

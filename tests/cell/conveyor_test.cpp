@@ -110,4 +110,33 @@ TEST(Detector, FiresOnceWhenLeadingEdgeCrosses) {
   EXPECT_FALSE(d.update(0.2, -0.7, 0.02));
 }
 
+TEST(Conveyor, ANegativeStepRunsTheBeltBackwards) {
+  ConveyorConfig cfg;
+  cfg.nominal_speed = 0.1;
+  cfg.profile = ConveyorConfig::Profile::steps;
+  cfg.steps = {{1.0, -0.05}, {2.0, 0.1}};
+  Conveyor c(cfg);
+  // Each change of speed falls on a fine step, which averages the speeds on either side.
+  EXPECT_NEAR(run_to(c, 1.0), 0.1 - 0.5 * 0.15e-3, 1e-12);
+  EXPECT_NEAR(run_to(c, 2.0), 0.05, 1e-12);  // 50 mm back
+  EXPECT_DOUBLE_EQ(c.speed(), 0.1);
+  EXPECT_NEAR(run_to(c, 3.0), 0.15, 1e-12);
+}
+
+TEST(Conveyor, RippleDoesNotTurnTheBeltRound) {
+  // A ripple larger than the speed, either way, stops the belt at the trough rather than reversing it.
+  ConveyorConfig cfg;
+  cfg.nominal_speed = 0.02;
+  cfg.profile = ConveyorConfig::Profile::steps;
+  cfg.steps = {{1.0, -0.02}};
+  cfg.ripple_amplitude = 0.05;
+  cfg.ripple_period = 0.1;
+  Conveyor c(cfg);
+  for (int i = 1; i <= 2000; ++i) {
+    c.advance(i * 1e-3);
+    const double forward = c.time() < 1.0 ? c.speed() : -c.speed();  // along the profile's direction
+    EXPECT_GE(forward, 0.0) << c.time();
+  }
+}
+
 }  // namespace

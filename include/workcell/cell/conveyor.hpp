@@ -11,7 +11,7 @@ namespace workcell::cell {
 
 struct SpeedStep {
   double time;   // s, from the start of the run
-  double speed;  // m/s, held from `time` on
+  double speed;  // m/s, held from `time` on; negative: the belt runs backwards (upstream)
 };
 
 struct ConveyorConfig {

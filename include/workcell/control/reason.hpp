@@ -24,6 +24,7 @@ struct Reason {
     command_overflow,         // the increment does not fit the port's counters: not sent
     robot_refused_increment,  // see `alter`
     robot_fault,              // the robot stopped on its own
+    belt_reversed,            // values: the measured belt speed (m/s, < 0), the time (s)
   };
   Code code;
   planning::Refusal path;
