@@ -1,5 +1,5 @@
-# The link decoder's fuzzer and the generator of its seed corpus, and the scenario reader's fuzzer
-# (scripts/fuzz). Both are built from
+# The link decoder's fuzzer and the generator of its seed corpus, and the fuzzers of the scenario,
+# cell and robot readers and of the image decoders (scripts/fuzz). The link's two are built from
 # the codec's own sources rather than workcell_link: only the codec is instrumented, and neither
 # needs the modules below link (the codec uses their headers only).
 find_package(ZLIB REQUIRED)
@@ -15,14 +15,18 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_compile_options(link_decode_fuzz PRIVATE ${fuzz_flags})
   target_link_options(link_decode_fuzz PRIVATE ${fuzz_flags})
   target_link_libraries(link_decode_fuzz PRIVATE workcell_options workcell_geometry ZLIB::ZLIB)
-  # The scenario reader's fuzzer: the modules it uses are instrumented with it (the top-level
-  # CMakeLists.txt compiles everything with -fsanitize=fuzzer-no-link when WORKCELL_FUZZ is on).
-  add_executable(scenario_fuzz scenario_fuzz.cpp)
-  target_compile_definitions(scenario_fuzz PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(scenario_fuzz PRIVATE ${fuzz_flags})
-  target_link_options(scenario_fuzz PRIVATE ${fuzz_flags})
+  # The readers' and decoders' fuzzers: the modules they use are instrumented with them (the
+  # top-level CMakeLists.txt compiles everything with -fsanitize=fuzzer-no-link when WORKCELL_FUZZ is on).
+  foreach(reader scenario cell robot image)
+    add_executable(${reader}_fuzz ${reader}_fuzz.cpp)
+    target_compile_definitions(${reader}_fuzz PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_options(${reader}_fuzz PRIVATE ${fuzz_flags})
+    target_link_options(${reader}_fuzz PRIVATE ${fuzz_flags})
+  endforeach()
   target_link_libraries(scenario_fuzz PRIVATE workcell_options workcell_sim)
+  target_link_libraries(cell_fuzz PRIVATE workcell_options workcell_design)
+  target_link_libraries(robot_fuzz PRIVATE workcell_options workcell_robot)
+  target_link_libraries(image_fuzz PRIVATE workcell_options workcell_vision)
 else()
-  message(STATUS "link_decode_fuzz and scenario_fuzz need clang's libFuzzer: configure with "
-                 "CMAKE_CXX_COMPILER=clang++ (scripts/fuzz)")
+  message(STATUS "the fuzzers need clang's libFuzzer: configure with CMAKE_CXX_COMPILER=clang++ (scripts/fuzz)")
 endif()
