@@ -6,34 +6,37 @@ namespace workcell::robot {
 
 namespace {
 
-template <typename T>
-std::vector<T> derivative_of(std::span<const T> p, double period) {
-  const std::size_t n = p.size();
+void check(std::size_t n, double period) {
   if (n < 2) throw std::invalid_argument("differentiation needs at least two samples");
   if (!(period > 0)) throw std::invalid_argument("differentiation needs a sampling period > 0");
-  std::vector<T> d(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k >= 2 && k + 2 < n)
-      d[k] = (p[k - 2] - 8.0 * p[k - 1] + 8.0 * p[k + 1] - p[k + 2]) / (12.0 * period);  // (F.1)
-    else if (k == 0)
-      d[k] = (p[1] - p[0]) / period;  // nothing before the first sample: the forward difference
-    else
-      d[k] = (p[k] - p[k - 1]) / period;  // (F.3)
-  }
-  return d;
+}
+
+// The derivative at k of n samples, `p(i)` the i-th.
+template <typename T, typename Sample>
+T derivative_at(const Sample& p, std::size_t n, std::size_t k, double period) {
+  if (k >= 2 && k + 2 < n) return (p(k - 2) - 8.0 * p(k - 1) + 8.0 * p(k + 1) - p(k + 2)) / (12.0 * period);  // (F.1)
+  if (k == 0) return (p(1) - p(0)) / period;  // nothing before the first sample: the forward difference
+  return (p(k) - p(k - 1)) / period;          // (F.3)
 }
 
 }  // namespace
 
-JointDerivatives differentiate(std::span<const Joints> positions, double period) {
-  JointDerivatives out;
-  out.velocity = derivative_of(positions, period);
-  out.acceleration = derivative_of(std::span<const Joints>(out.velocity), period);  // (F.2), (F.4)
-  return out;
+std::vector<double> derivative(std::span<const double> samples, double period) {
+  const std::size_t n = samples.size();
+  check(n, period);
+  std::vector<double> d(n);
+  for (std::size_t k = 0; k < n; ++k)
+    d[k] = derivative_at<double>([&](std::size_t i) { return samples[i]; }, n, k, period);
+  return d;
 }
 
-std::vector<double> derivative(std::span<const double> samples, double period) {
-  return derivative_of(samples, period);
+JointDerivative differentiate_at(std::span<const Joints> positions, std::size_t k, double period) {
+  const std::size_t n = positions.size();
+  check(n, period);
+  const auto velocity = [&](std::size_t i) {
+    return derivative_at<Joints>([&](std::size_t j) { return positions[j]; }, n, i, period);
+  };
+  return {velocity(k), derivative_at<Joints>(velocity, n, k, period)};  // (F.2), (F.4)
 }
 
 }  // namespace workcell::robot

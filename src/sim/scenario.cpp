@@ -479,10 +479,10 @@ RunSize estimate_run_size(const Scenario& s) {
   size.samples = static_cast<std::int64_t>(std::min(samples, kLimit));
   // A trace row: its values (13 columns, 3 for feedback, up to 25 for a PUMA and 6 for its torques)
   // and the vector's own bytes. A sample of a PUMA's counters: the registers and their time, and,
-  // while the torques are computed, four joint vectors (position, velocity, acceleration, torque).
+  // while the torques are computed, its joint positions.
   const bool joints = s.plant.arm.has_joints();
   const double columns = 13 + (s.controller.feedback ? 3 : 0) + (joints ? 31 : 0);
-  const double row_bytes = 8 * columns + 64, counter_bytes = joints ? 12 + 8 + 4 * 48 : 0;
+  const double row_bytes = 8 * columns + 64, counter_bytes = joints ? 12 + 8 + 48 : 0;
   const double rows = std::min(samples, static_cast<double>(s.output.trace_rows));
   size.memory_mb = (rows * row_bytes + samples * counter_bytes) / 1e6;
   return size;

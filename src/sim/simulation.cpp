@@ -38,8 +38,6 @@ std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Join
   options.motor_inertia = model->drives.has_value();
   options.payload.mass = s.plant.arm.payload;
   const robot::Dynamics dynamics(*model, options);
-  const auto result = robot::torques_from_counters(*s.plant.arm.controller_model, counter_start, dynamics, registers,
-                                                   s.controller.timing.sample_period);
   for (int j = 1; j <= 6; ++j) trace.columns.push_back(fmt::format("tau{}_thesis_nm", j));
   TorqueSummary out;
   if (sum.interception_time) {
@@ -47,8 +45,7 @@ std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Join
     out.window_to = sum.sync_start_time.value_or(*sum.interception_time) + 0.3;
   }
   const auto stride = static_cast<std::size_t>(trace.sample_stride);
-  for (std::size_t i = 0; i < result.torque.size(); ++i) {
-    const auto& tau = result.torque[i];
+  const auto use = [&](std::size_t i, const robot::Joints& tau) {
     if (i % stride == 0 && i / stride < trace.rows.size())
       for (int j = 0; j < 6; ++j) trace.rows[i / stride].values.push_back(tau[j]);
     for (int j = 0; j < 6; ++j)
@@ -56,7 +53,9 @@ std::optional<TorqueSummary> thesis_torques(const Scenario& s, const robot::Join
     const double t = times[i];
     if (t >= out.window_from && t <= out.window_to && std::abs(tau[0]) > std::abs(out.joint1_transient))
       out.joint1_transient = tau[0];
-  }
+  };
+  robot::for_each_torque_from_counters(*s.plant.arm.controller_model, counter_start, dynamics, registers,
+                                       s.controller.timing.sample_period, use);
   return out;
 }
 
@@ -172,6 +171,9 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
   const Vec3& target = truth.part_target;
   const Vec3& effector = truth.effector;
   Trace::Row row{t, control::to_string(status.phase), {}};
+  // Room for every column, the thesis torques appended after the run included: a row's values
+  // are allocated once, so a long record is not doubled by growing vectors.
+  row.values.reserve(result_.trace.columns.size() + (registers ? 6 : 0));
   row.values = {truth.belt_position * 1e3,
                 truth.belt_speed * 1e3,
                 status.belt_speed * 1e3,

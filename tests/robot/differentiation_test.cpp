@@ -19,6 +19,20 @@ std::vector<Joints> sample(const std::function<double(double, int)>& f, std::siz
   return p;
 }
 
+// Every sample's velocity and acceleration.
+struct Derivatives {
+  std::vector<Joints> velocity, acceleration;
+};
+Derivatives differentiate(const std::vector<Joints>& p, double period) {
+  Derivatives d;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const auto dk = differentiate_at(p, k, period);
+    d.velocity.push_back(dk.velocity);
+    d.acceleration.push_back(dk.acceleration);
+  }
+  return d;
+}
+
 TEST(Differentiation, FivePointFormulaIsExactForQuartics) {
   const auto p = [](double t, int j) {
     return 0.3 - j * t + (0.5 + j) * t * t - 2.0 * t * t * t + (1.5 - 0.2 * j) * std::pow(t, 4);
@@ -26,7 +40,7 @@ TEST(Differentiation, FivePointFormulaIsExactForQuartics) {
   const auto v = [](double t, int j) { return -j + 2 * (0.5 + j) * t - 6.0 * t * t + 4 * (1.5 - 0.2 * j) * t * t * t; };
   const auto a = [](double t, int j) { return 2 * (0.5 + j) - 12.0 * t + 12 * (1.5 - 0.2 * j) * t * t; };
   const std::size_t n = 20;
-  const JointDerivatives d = differentiate(sample(p, n), kPeriod);
+  const Derivatives d = differentiate(sample(p, n), kPeriod);
   ASSERT_EQ(d.velocity.size(), n);
   for (std::size_t k = 2; k + 2 < n; ++k)
     for (int j = 0; j < kJoints; ++j) EXPECT_NEAR(d.velocity[k][j], v(static_cast<double>(k) * kPeriod, j), 1e-9);
@@ -51,7 +65,7 @@ TEST(Differentiation, FivePointFormulaIsNotExactBeyondDegreeFour) {
 
 TEST(Differentiation, TwoPointFormulaAtTheEndsIsExactForStraightLines) {
   const auto p = [](double t, int j) { return 1.0 + (j - 2.5) * t; };
-  const JointDerivatives d = differentiate(sample(p, 7), kPeriod);
+  const Derivatives d = differentiate(sample(p, 7), kPeriod);
   for (std::size_t k = 0; k < 7; ++k)
     for (int j = 0; j < kJoints; ++j) {
       EXPECT_NEAR(d.velocity[k][j], j - 2.5, 1e-12);
@@ -71,6 +85,7 @@ TEST(Differentiation, TwoPointFormulaAtTheEndsIsExactForStraightLines) {
 
 TEST(Differentiation, RejectsTooFewSamplesOrABadPeriod) {
   EXPECT_THROW(derivative(std::vector<double>{1.0}, 0.1), std::invalid_argument);
+  EXPECT_THROW(differentiate_at(std::vector<Joints>(1, Joints::Zero()), 0, 0.1), std::invalid_argument);
   EXPECT_THROW(derivative(std::vector<double>{1.0, 2.0}, 0.0), std::invalid_argument);
 }
 

@@ -77,7 +77,7 @@ TEST(RunSize, AnAbsurdRunIsRefusedWithItsEstimate) {
   // Allowed by the key, it is still refused for its memory when it has too many samples.
   const auto memory = refusal({"simulation.max_time_s=3600", "controller.sample_period_ms=0.1",
                                "controller.total_delay_ms=67.4", "simulation.max_fine_steps=100000000"});
-  EXPECT_THAT(memory, HasSubstr("and 36000001 samples, about 7646 MB: more than simulation.max_memory_mb = 256"));
+  EXPECT_THAT(memory, HasSubstr("and 36000001 samples, about 2462 MB: more than simulation.max_memory_mb = 256"));
   EXPECT_EQ(refusal({"simulation.max_time_s=3600", "motion_controller.fine_step_ms=0.01",
                      "simulation.max_fine_steps=400000000"}),
             "");

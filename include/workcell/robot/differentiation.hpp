@@ -9,15 +9,15 @@
 
 namespace workcell::robot {
 
-struct JointDerivatives {
-  std::vector<Joints> velocity;
-  std::vector<Joints> acceleration;
+// Sample k's velocity and acceleration, from the positions around it (four on either side), so a
+// long record needs no sequences of velocities. Needs k < positions.size() and at least two
+// samples; throws std::invalid_argument otherwise or for a period <= 0.
+struct JointDerivative {
+  Joints velocity, acceleration;
 };
+JointDerivative differentiate_at(std::span<const Joints> positions, std::size_t k, double period);
 
-// Needs at least two samples; throws std::invalid_argument otherwise or for a period <= 0.
-JointDerivatives differentiate(std::span<const Joints> positions, double period);
-
-// The same rule for one sequence of numbers.
+// The velocities of one sequence of numbers.
 std::vector<double> derivative(std::span<const double> samples, double period);
 
 }  // namespace workcell::robot
