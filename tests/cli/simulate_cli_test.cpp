@@ -141,6 +141,33 @@ TEST_F(SimulateCli, BadOverrideNamesTheOverride) {
   EXPECT_FALSE(fs::exists(out_));
 }
 
+TEST_F(SimulateCli, ABeltThatReversesUnderTheRobotAbortsTheRun) {
+  const auto r = run("simulate " + scenario("thesis-cell-100") +
+                     " --quiet --set conveyor.profile=steps --set 'conveyor.steps=[{time_s = 6, speed_mm_s = -100}]'"
+                     " --out " +
+                     out_.string());
+  EXPECT_EQ(r.status, 6) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(out_ / "summary.json"));
+  EXPECT_EQ(summary["status"], "aborted");
+  EXPECT_THAT(summary["reason"].get<std::string>(), HasSubstr("the belt ran backwards"));
+}
+
+TEST_F(SimulateCli, AnyPathLetsAScenarioNameARobotFileOutsideItsFolder) {
+  fs::create_directories(dir_ / "elsewhere");
+  fs::copy_file(fs::path(WORKCELL_SOURCE_DIR) / "robots" / "puma560.toml", dir_ / "elsewhere" / "arm.toml");
+  const auto args = "simulate " + scenario("thesis-cell-100") +
+                    " --quiet --set robot.model=" + (dir_ / "elsewhere" / "arm.toml").string() + " --out " +
+                    out_.string();
+  const auto refused = run(args);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_THAT(refused.err, HasSubstr("--set robot.model: \"" + (dir_ / "elsewhere" / "arm.toml").string() + "\" is "));
+  EXPECT_THAT(refused.err, HasSubstr("workcell --any-path allows it"));
+  EXPECT_FALSE(fs::exists(out_));
+  const auto allowed = run("--any-path " + args);
+  EXPECT_EQ(allowed.status, 0) << allowed.err;
+  EXPECT_TRUE(fs::exists(out_ / "summary.json"));
+}
+
 TEST_F(SimulateCli, MissingScenarioFile) {
   const auto r = run("simulate /nonexistent.toml --out " + out_.string());
   EXPECT_NE(r.status, 0);

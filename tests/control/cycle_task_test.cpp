@@ -269,6 +269,40 @@ TEST(CycleTask, RecordsARobotFault) {
   EXPECT_EQ(rig.task->events().fault->code, Reason::Code::robot_fault);
 }
 
+TEST(CycleTask, ABeltRunningBackwardsWhileFollowingThePartAbortsTheCycle) {
+  Rig rig;
+  rig.step();
+  rig.publish(VisionReport::Stage::analysed, rig.observe(Vec3(-0.60, 0.50, -0.20)));
+  while (rig.task->phase() != CyclePhase::synchronise && rig.k < 1000) rig.step();
+  ASSERT_EQ(rig.task->phase(), CyclePhase::synchronise);
+  // From here on the belt runs back as fast as it ran forward: two samples' counts less each time.
+  std::int64_t back = 0;
+  rig.step(0.0, back -= 2 * kCountsPerSample);
+  ASSERT_TRUE(rig.task->events().abort_reason);
+  EXPECT_EQ(rig.task->events().abort_reason->code, Reason::Code::belt_reversed);
+  EXPECT_NEAR(rig.task->events().abort_reason->values[0], -kBeltSpeed, 1e-12);
+  EXPECT_FALSE(rig.task->events().refusal);
+  EXPECT_EQ(rig.task->phase(), CyclePhase::ret);
+  while (rig.task->phase() == CyclePhase::ret && rig.k < 2000) rig.step(0.0, back -= 2 * kCountsPerSample);
+  EXPECT_EQ(rig.task->phase(), CyclePhase::aborted);
+  EXPECT_NEAR((rig.status().command - rig.cycle_config.home).norm(), 0.0, 1e-12);  // back home
+}
+
+TEST(CycleTask, ABeltRunningBackwardsWhenThePartIsKnownRefusesTheCycle) {
+  Rig rig;
+  rig.step();
+  rig.step(0.0, -2 * kCountsPerSample);  // the belt already runs back when the analysis arrives
+  rig.publish(VisionReport::Stage::analysed, rig.observe(Vec3(-0.60, 0.50, -0.20)));
+  rig.step(0.0, -4 * kCountsPerSample);
+  ASSERT_TRUE(rig.task->events().refusal);
+  EXPECT_EQ(rig.task->events().refusal->code, Reason::Code::belt_reversed);
+  EXPECT_EQ(rig.task->phase(), CyclePhase::refused);
+  EXPECT_FALSE(rig.task->events().track_start_time);
+  EXPECT_TRUE(all_zero(rig.port.sent));  // the robot never moved
+  EXPECT_NE(control::describe(*rig.task->events().refusal).find("the belt ran backwards (-125.0 mm/s"),
+            std::string::npos);
+}
+
 TEST(CycleTask, NeverSendsANonFiniteIncrement) {
   // The feedback offset is added to the synchronisation increments (5.8); a NaN there must not
   // reach the robot.
