@@ -5,16 +5,10 @@
 #include <cstdint>
 #include <string_view>
 
-#include "workcell/config/data_directory.hpp"
+#include "source_tree_data.hpp"
 #include "workcell/config/reader.hpp"
 #include "workcell/design/analysis.hpp"
 #include "workcell/design/cell.hpp"
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  // The parts library a cell names comes from this source tree.
-  workcell::config::set_data_directory_option(WORKCELL_SOURCE_DIR);
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

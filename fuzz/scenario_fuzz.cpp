@@ -6,15 +6,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "workcell/config/data_directory.hpp"
+#include "source_tree_data.hpp"
 #include "workcell/config/reader.hpp"
 #include "workcell/sim/scenario.hpp"
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  // The robot files and the parts library a scenario names come from this source tree.
-  workcell::config::set_data_directory_option(WORKCELL_SOURCE_DIR);
-  return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
