@@ -32,7 +32,8 @@ void read_conveyor(config::Table t, Scenario& s) {
     if (steps.empty()) t.fail("steps", "profile \"steps\" needs at least one {time_s, speed_mm_s} entry");
     for (auto& st : steps) {
       const double time = st.number("time_s", Range::between(0, kMaxRunTime), "s");
-      const double speed = st.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
+      // Negative: the belt reverses (the controller gives the cycle up, docs/scenario.md).
+      const double speed = st.number("speed_mm_s", Range::between(-2000, 2000), "mm/s") * mm;
       if (!c.steps.empty() && time <= c.steps.back().time) st.fail("time_s", "steps must be in increasing time order");
       c.steps.push_back({time, speed});
     }
@@ -68,11 +69,13 @@ void read_camera(config::Table& root, Scenario& s) {
     p.vision_source = v->choice_or("source", "ground-truth", {"ground-truth", "camera"}) == "camera"
                           ? VisionSource::camera
                           : VisionSource::ground_truth;
-    const auto parts_file = v->string_or("parts_file", vision::PartsLibrary::default_file().string());
+    const auto parts_file = v->string_or("parts_file", "");  // "": the data directory's
     p.station = std::make_shared<const vision::StationConfig>(vision::read_station_config(*v));
     if (p.vision_source == VisionSource::camera) {
       try {
-        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(parts_file));
+        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load_named(s.source, parts_file));
+      } catch (const std::invalid_argument& e) {
+        v->fail("parts_file", e.what());
       } catch (const config::Error& e) {
         for (const auto& issue : e.issues()) root.fail("vision", issue.to_string());
       }
@@ -121,15 +124,16 @@ void read_workpiece(config::Table w, Scenario& s) {
                                      detector_x / mm, (p.start_x + p.leading_extent) / mm));
 }
 
-// A robot file by name or path, with `tool_mm` appended to its tool transform; loaded only when
-// the arm needs it, but its keys are always read so a scenario can switch arms with --set.
-std::optional<robot::RobotModel> read_robot_model(config::Table& r, std::string_view name_key,
+// A robot file by name or path (from the scenario's folder), with `tool_mm` appended to its tool
+// transform; loaded only when the arm needs it, but its keys are always read so a scenario can
+// switch arms with --set.
+std::optional<robot::RobotModel> read_robot_model(config::Table& r, const Scenario& s, std::string_view name_key,
                                                   std::string_view fallback, std::string_view tool_key, bool needed) {
   const std::string name = r.string_or(name_key, fallback);
   const auto tool = r.optional_numbers(tool_key, 3, Range::between(-2000, 2000), "mm");
   if (!needed) return std::nullopt;
   try {
-    auto model = robot::load_robot(robot::resolve_robot(name));
+    auto model = robot::load_robot(robot::resolve_named_robot(name, s.source));
     if (tool)
       model.tool = model.tool * robot::Pose{robot::Mat3::Identity(), Vec3((*tool)[0], (*tool)[1], (*tool)[2]) * mm};
     return model;
@@ -146,9 +150,9 @@ void read_robot(config::Table r, Scenario& s) {
              : kind == "dynamic" ? plant::ArmKind::dynamic
                                  : plant::ArmKind::cartesian_point;
   const bool joints = arm.has_joints();
-  arm.model = read_robot_model(r, "model", "puma560", "tool_mm", joints);
+  arm.model = read_robot_model(r, s, "model", "puma560", "tool_mm", joints);
   arm.controller_model =
-      read_robot_model(r, "controller_model", r.string_or("model", "puma560"), "controller_tool_mm", joints);
+      read_robot_model(r, s, "controller_model", r.string_or("model", "puma560"), "controller_tool_mm", joints);
   // The counter board is described by the motion controller's nominal model: it is the controller's.
   s.controller.counter_model = arm.controller_model;
   try {
@@ -274,7 +278,7 @@ void read_feedback(config::Table& root, Scenario& s) {
   // appendix H, whose ±0.5 mm the loop then cannot see (4.4.3.2 (b)).
   const bool use_own = !f->has("model");
   auto& controller = s.controller;
-  controller.feedback_model = read_robot_model(*f, "model", "puma560", "tool_mm", enabled && !use_own);
+  controller.feedback_model = read_robot_model(*f, s, "model", "puma560", "tool_mm", enabled && !use_own);
   if (enabled && use_own) controller.feedback_model = s.plant.arm.model;
   if (enabled) controller.feedback = c;
 }
@@ -392,11 +396,14 @@ Scenario read(config::Document& doc) {
         mm;
     c.sync_tolerance =
         sim->number_or("sync_tolerance_mm", c.sync_tolerance / mm, Range::between(0.01, 1000), "mm") * mm;
+    c.max_fine_steps = sim->integer_or("max_fine_steps", c.max_fine_steps, 1, std::int64_t{1} << 50);
+    c.max_memory_mb = sim->number_or("max_memory_mb", c.max_memory_mb, Range::between(1, 1e7), "MB");
   }
   if (auto out = root.optional_table("output")) {
     s.output.directory = out->string_or("directory", s.output.directory);
     s.output.html_report = out->boolean_or("html_report", true);
     s.output.settling_time = out->number_or("settling_time_s", 0.5, Range::between(0, 60), "s");
+    s.output.trace_rows = out->integer_or("trace_rows", s.output.trace_rows, 16, 10'000'000);
   }
   // The rules on the structs themselves, each reported at its key's line.
   for (auto& issue : validate(s)) {
@@ -420,18 +427,20 @@ std::vector<config::Issue> physical_issues(const Scenario& s) {
   };
   const auto& p = s.plant;
   const auto& c = p.conveyor;
-  // The speeds the belt runs at: the nominal one and every step's; a stopped belt does not ripple.
+  // The speeds the belt runs at, either way: the nominal one and every step's; a stopped belt does
+  // not ripple.
   std::vector<double> running;
   if (c.nominal_speed > 0) running.push_back(c.nominal_speed);
   if (c.profile == cell::ConveyorConfig::Profile::steps)
     for (const auto& st : c.steps)
-      if (st.speed > 0) running.push_back(st.speed);
+      if (st.speed != 0) running.push_back(std::abs(st.speed));
   double fastest = 0;  // m/s: the profile's top speed with the ripple and three sigmas of regulation
   if (!running.empty()) {
     const double slowest = *std::ranges::min_element(running);
     if (c.ripple_amplitude >= slowest)
       fail("conveyor.ripple_amplitude_mm_s",
-           fmt::format("must be less than the belt's slowest running speed, {:g} mm/s: the belt cannot run backwards",
+           fmt::format("must be less than the belt's slowest running speed, {:g} mm/s: the ripple cannot turn the belt "
+                       "round",
                        slowest / mm));
     fastest = *std::ranges::max_element(running) * (1 + 3 * c.regulation_error) + c.ripple_amplitude;
   }
@@ -478,6 +487,28 @@ std::vector<config::Issue> physical_issues(const Scenario& s) {
   return issues;
 }
 
+// A run that would take longer or more memory than its limits is refused before it starts, with
+// the estimate: a typo in max_time_s or fine_step_ms must not take the machine's memory.
+void size_issues(const Scenario& s, std::vector<config::Issue>& issues) {
+  const auto size = estimate_run_size(s);
+  const auto& sim = s.simulation;
+  const auto what =
+      fmt::format("the run may take up to {} fine steps (max_time_s = {:g} s over a fine step of {:g} ms) "
+                  "and {} samples, about {:.0f} MB",
+                  size.fine_steps, sim.max_time, size.fine_step / ms, size.samples, size.memory_mb);
+  const auto fail = [&](std::string message) {
+    issues.push_back({{}, 0, "simulation.max_time_s", std::move(message)});
+  };
+  if (size.fine_steps > sim.max_fine_steps)
+    fail(fmt::format("{}: more than simulation.max_fine_steps = {}; shorten max_time_s, lengthen "
+                     "motion_controller.fine_step_ms, or raise simulation.max_fine_steps to run it anyway",
+                     what, sim.max_fine_steps));
+  else if (size.memory_mb > sim.max_memory_mb)
+    fail(fmt::format("{}: more than simulation.max_memory_mb = {:g}; shorten max_time_s, lengthen "
+                     "controller.sample_period_ms, or raise simulation.max_memory_mb to run it anyway",
+                     what, sim.max_memory_mb));
+}
+
 }  // namespace
 
 std::vector<config::Issue> validate(const Scenario& s) {
@@ -506,7 +537,30 @@ std::vector<config::Issue> validate(const Scenario& s) {
   if (!(s.simulation.max_time > 0.0) || !std::isfinite(s.simulation.max_time))
     fail("simulation.max_time_s", "must be a finite number > 0");
   for (auto& issue : physical_issues(s)) issues.push_back(std::move(issue));
+  if (issues.empty()) size_issues(s, issues);  // the estimate needs sound steps
   return issues;
+}
+
+RunSize estimate_run_size(const Scenario& s) {
+  const double tau_s = s.controller.timing.sample_period;
+  const double substeps = std::max(1.0, std::round(tau_s / s.simulation.fine_step));
+  const double max_time = s.simulation.max_time;
+  RunSize size;
+  size.fine_step = tau_s / substeps;
+  // Doubles: an absurd run's counts are far beyond an integer's range before they are clamped.
+  const double fine_steps = std::ceil(max_time / size.fine_step) + 1, samples = std::ceil(max_time / tau_s) + 1;
+  constexpr double kLimit = 9e18;
+  size.fine_steps = static_cast<std::int64_t>(std::min(fine_steps, kLimit));
+  size.samples = static_cast<std::int64_t>(std::min(samples, kLimit));
+  // A trace row: its values (13 columns, 3 for feedback, up to 25 for a PUMA and 6 for its torques)
+  // and the vector's own bytes. A sample of a PUMA's counters: the registers and their time, and,
+  // while the torques are computed, its joint positions.
+  const bool joints = s.plant.arm.has_joints();
+  const double columns = 13 + (s.controller.feedback ? 3 : 0) + (joints ? 31 : 0);
+  const double row_bytes = 8 * columns + 64, counter_bytes = joints ? 12 + 8 + 48 : 0;
+  const double rows = std::min(samples, static_cast<double>(s.output.trace_rows));
+  size.memory_mb = (rows * row_bytes + samples * counter_bytes) / 1e6;
+  return size;
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
