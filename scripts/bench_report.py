@@ -28,7 +28,9 @@ SCALE = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
 
 
 def ns(run):
-    return run["cpu_time"] * SCALE[run.get("time_unit", "ns")]
+    # A benchmark of several threads, or of waiting, is timed by the wall clock (UseRealTime).
+    key = "real_time" if "/real_time" in run["name"] else "cpu_time"
+    return run[key] * SCALE[run.get("time_unit", "ns")]
 
 
 def show_ns(value):
@@ -151,7 +153,8 @@ def main(results_dir, doc, readme):
     text = f"""# Benchmarks
 
 Written by `scripts/bench` from the Google Benchmark binaries in `bench/`; do not edit by hand.
-CPU time per call (the DDS and wake-up figures are latencies); a peer is measured in the same
+CPU time per call (wall-clock time for the benchmarks of two threads; the DDS and wake-up figures
+are latencies); a peer is measured in the same
 process on the same input, and the ratio is its time over ours.
 
 Machine: {machine(context)}.
