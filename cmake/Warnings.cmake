@@ -25,8 +25,7 @@ endfunction()
 function(workcell_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE workcell_options ${ARG_DEPENDS} GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${name} PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    WORKCELL_CLI="$<TARGET_FILE:workcell>")
+  target_link_libraries(${name} PRIVATE workcell_options ${ARG_DEPENDS} workcell_test_paths GTest::gtest_main
+    GTest::gmock)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

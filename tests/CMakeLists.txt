@@ -1,10 +1,14 @@
 include(GoogleTest)
 
+# The source tree's and the binary's paths, in this one object only (tests/support/paths.hpp).
+add_library(workcell_test_paths STATIC support/paths.cpp)
+target_include_directories(workcell_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(workcell_test_paths PUBLIC workcell_options)
+target_compile_definitions(workcell_test_paths PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WORKCELL_CLI="$<TARGET_FILE:workcell>")
 # For the tests that run the built workcell binary (tests/support/cli.hpp).
 add_library(workcell_test_support STATIC support/cli.cpp)
-target_include_directories(workcell_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(workcell_test_support PUBLIC workcell_options GTest::gtest)
-target_compile_definitions(workcell_test_support PRIVATE WORKCELL_CLI="$<TARGET_FILE:workcell>")
+target_link_libraries(workcell_test_support PUBLIC workcell_options workcell_test_paths GTest::gtest)
 add_dependencies(workcell_test_support workcell)
 # Replaces operator new and delete: an object library, so its definitions always link.
 add_library(workcell_allocation_counter OBJECT support/allocation_counter.cpp)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 using ::testing::HasSubstr;
 using workcell::test::slurp;
@@ -14,7 +15,7 @@ namespace {
 
 class CommandLine : public workcell::test::CliTest {};
 
-const std::string kScenario = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.toml";
+const std::string kScenario = workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml";
 
 TEST_F(CommandLine, VersionIsPrintedWithoutASubcommand) {
   const auto r = run("--version");

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 namespace workcell::test {
 namespace {
@@ -12,11 +13,11 @@ class RunCli : public CliTest {};
 TEST_F(RunCli, RealTimeRunGivesTheSimulatedResultsAndTheRuntimeStatistics) {
   // The simulated plant is the clock of its world: however late a wake-up, the trace and summary
   // are those of simulate.
-  const auto rt =
-      run("run " WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml --quiet --out " + dir_.string() + "/rt");
+  const auto rt = run("run " + workcell::test::source_dir() + "/scenarios/thesis-cell-feedback.toml --quiet --out " +
+                      dir_.string() + "/rt");
   ASSERT_EQ(rt.status, 0) << rt.err;
-  const auto sim = run("simulate " WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml --quiet --out " +
-                       dir_.string() + "/sim");
+  const auto sim = run("simulate " + workcell::test::source_dir() +
+                       "/scenarios/thesis-cell-feedback.toml --quiet --out " + dir_.string() + "/sim");
   ASSERT_EQ(sim.status, 0) << sim.err;
   EXPECT_EQ(slurp(dir_ / "rt/summary.json"), slurp(dir_ / "sim/summary.json"));
   EXPECT_EQ(slurp(dir_ / "rt/trace.csv"), slurp(dir_ / "sim/trace.csv"));
@@ -36,7 +37,8 @@ TEST_F(RunCli, RealTimeRunGivesTheSimulatedResultsAndTheRuntimeStatistics) {
 }
 
 TEST_F(RunCli, BadScenariosAreRefusedBeforeRunning) {
-  const auto bad = run("run " WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.toml --set path.robot_speed_mm_s=-1");
+  const auto bad =
+      run("run " + workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml --set path.robot_speed_mm_s=-1");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("path.robot_speed_mm_s"), std::string::npos) << bad.err;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -19,7 +20,7 @@ namespace {
 class SimulateCli : public workcell::test::CliTest {
  protected:
   static std::string scenario(const std::string& name) {
-    return std::string(WORKCELL_SOURCE_DIR) + "/scenarios/" + name + ".toml";
+    return workcell::test::source_dir() + "/scenarios/" + name + ".toml";
   }
   const fs::path out_ = dir_ / "out";  // made by the command, so that a test can see it was not
 };
@@ -154,7 +155,7 @@ TEST_F(SimulateCli, ABeltThatReversesUnderTheRobotAbortsTheRun) {
 
 TEST_F(SimulateCli, AnyPathLetsAScenarioNameARobotFileOutsideItsFolder) {
   fs::create_directories(dir_ / "elsewhere");
-  fs::copy_file(fs::path(WORKCELL_SOURCE_DIR) / "robots" / "puma560.toml", dir_ / "elsewhere" / "arm.toml");
+  fs::copy_file(fs::path(workcell::test::source_dir()) / "robots" / "puma560.toml", dir_ / "elsewhere" / "arm.toml");
   const auto args = "simulate " + scenario("thesis-cell-100") +
                     " --quiet --set robot.model=" + (dir_ / "elsewhere" / "arm.toml").string() + " --out " +
                     out_.string();

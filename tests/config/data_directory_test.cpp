@@ -11,6 +11,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -115,7 +116,7 @@ TEST_F(DataDirectoryCli, TheBinaryHonoursTheOptionThenTheVariable) {
   EXPECT_NE(parts.status, 0);
   EXPECT_THAT(parts.err, HasSubstr((empty / "data" / "parts.toml").string()));
 
-  const auto option_first = run("--data-dir " + std::string(WORKCELL_SOURCE_DIR) + " " + fk, {variable});
+  const auto option_first = run("--data-dir " + workcell::test::source_dir() + " " + fk, {variable});
   EXPECT_EQ(option_first.status, 0) << option_first.err;
 }
 
@@ -161,7 +162,7 @@ TEST_F(NamedFile, MayNotLeaveTheFolderOrTheDataDirectory) {
   fs::create_directory_symlink(root_ / "outside", root_ / "cell" / "link");
   EXPECT_THAT(refusal(scenario_, "link/a.toml"), HasSubstr("outside the data directory"));
   // The data directory's own files are allowed by any path that reaches them.
-  const auto robots = fs::path(WORKCELL_SOURCE_DIR) / "robots" / "puma560.toml";
+  const auto robots = fs::path(workcell::test::source_dir()) / "robots" / "puma560.toml";
   EXPECT_EQ(refusal(scenario_, fs::relative(robots, scenario_.parent_path()).string()), "");
   workcell::config::set_any_path(true);
   EXPECT_EQ(refusal(scenario_, "../outside/a.toml"), "");

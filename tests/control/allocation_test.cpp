@@ -17,6 +17,7 @@
 
 #include "fake_ports.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/paths.hpp"
 #include "workcell/control/controller.hpp"
 #include "workcell/robot/model.hpp"
 #include "workcell/sim/executive.hpp"
@@ -213,7 +214,7 @@ class AllocationObserver final : public sim::ExecutiveObserver {
 // (Simulation's sense → executive tick → settle, what Simulation::step does), with the observer on
 // the executive.
 TEST(PeriodicPath, NoAllocationInTheFeedbackScenario) {
-  const auto scenario = sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-feedback.toml");
+  const auto scenario = sim::load_scenario(workcell::test::source_dir() + "/scenarios/thesis-cell-feedback.toml");
   sim::Simulation run(scenario);
   AllocationObserver observer(run.controller());
   sim::SteppedExecutive executive(run.fine_step());

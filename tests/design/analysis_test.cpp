@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "support/paths.hpp"
 #include "workcell/design/analysis.hpp"
 #include "workcell/design/cycle_rate.hpp"
 #include "workcell/design/report.hpp"
@@ -16,7 +17,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-Cell paper() { return load_cell(std::string(WORKCELL_SOURCE_DIR) + "/cells/paper-example.toml"); }
+Cell paper() { return load_cell(workcell::test::source_dir() + "/cells/paper-example.toml"); }
 
 }  // namespace
 
@@ -95,7 +96,7 @@ TEST(Design, ApproachStageTakesItsTimeFromTheProductiveTime) {
 }
 
 TEST(Design, InfeasibleCellsSayWhichConditionFails) {
-  const auto slow = evaluate(load_cell(std::string(WORKCELL_SOURCE_DIR) + "/cells/slow-robot.toml"));
+  const auto slow = evaluate(load_cell(workcell::test::source_dir() + "/cells/slow-robot.toml"));
   EXPECT_EQ(slow.verdict, Verdict::infeasible);
   EXPECT_FALSE(slow.cycle.timing);
   EXPECT_THAT(slow.cycle.violated, HasSubstr("appendix D"));
@@ -114,7 +115,7 @@ TEST(Design, InfeasibleCellsSayWhichConditionFails) {
 }
 
 TEST(Design, SchemesTwoAndThreeStartNearerTheUpstreamLimit) {
-  Cell c = load_cell(std::string(WORKCELL_SOURCE_DIR) + "/cells/thesis-cell.toml");
+  Cell c = load_cell(workcell::test::source_dir() + "/cells/thesis-cell.toml");
   const auto one = *cycle(c).timing;
   c.scheme = Scheme::waiting_position;
   const auto two = *cycle(c).timing;
@@ -155,7 +156,7 @@ TEST(Report, JsonHasTheRequiredKeys) {
   ASSERT_EQ(j["cycle_rate"].size(), 3u);
   EXPECT_TRUE(j["cycle_rate"][0]["parts_per_minute"].is_number());
 
-  const auto bad = to_json(make_report(load_cell(std::string(WORKCELL_SOURCE_DIR) + "/cells/slow-robot.toml"), {}));
+  const auto bad = to_json(make_report(load_cell(workcell::test::source_dir() + "/cells/slow-robot.toml"), {}));
   EXPECT_EQ(bad["verdict"], "infeasible");
   EXPECT_TRUE(bad["intercept_time_s"].is_null());
   EXPECT_THAT(bad["violated_condition"].get<std::string>(), HasSubstr("appendix D"));

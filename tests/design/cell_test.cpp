@@ -9,6 +9,7 @@
 #include <tuple>
 #include <vector>
 
+#include "support/paths.hpp"
 #include "workcell/config/reader.hpp"
 #include "workcell/design/cell.hpp"
 #include "workcell/design/report.hpp"
@@ -21,7 +22,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::string cell_path(const std::string& name) { return std::string(WORKCELL_SOURCE_DIR) + "/cells/" + name + ".toml"; }
+std::string cell_path(const std::string& name) { return workcell::test::source_dir() + "/cells/" + name + ".toml"; }
 
 const char* const minimal = R"(
 [conveyor]
@@ -64,7 +65,7 @@ std::string slurp(const std::filesystem::path& p) {
 
 std::vector<std::filesystem::path> scenario_files() {
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(WORKCELL_SOURCE_DIR) + "/scenarios"))
+  for (const auto& e : std::filesystem::directory_iterator(workcell::test::source_dir() + "/scenarios"))
     if (e.path().extension() == ".toml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
@@ -137,7 +138,7 @@ TEST(CellFile, EveryScenarioIsACellFileOfTheCellItSimulates) {
 
 TEST(CellFile, ThesisCellIsTheSimulatorsThesisCell) {
   const Cell file = design::load_cell(cell_path("thesis-cell"));
-  const Cell scenario = design::load_cell(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml");
+  const Cell scenario = design::load_cell(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml");
   expect_same_cell(file, scenario);
   EXPECT_EQ(file.vision.frames, 3);
   EXPECT_NEAR(file.target_y, 0.5, 1e-12);                        // centreline 470 mm + 30 mm
@@ -192,7 +193,7 @@ TEST(CellFile, TheMotionControllersDelayIsTheRobots) {
 }
 
 TEST(CellFile, UnknownKeyInAScenarioIsRefusedWithFileLineAndKey) {
-  const std::string scenario = slurp(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml");
+  const std::string scenario = slurp(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml");
   for (const auto& [after, typo, key] : std::vector<std::tuple<std::string, std::string, std::string>>{
            {"seed = 1\n", "sede = 1\n", "conveyor.sede"},                // a run setting's table
            {"[output]\n", "directori = \"out\"\n", "output.directori"},  // a table only the run has

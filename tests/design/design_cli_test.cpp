@@ -8,6 +8,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -17,9 +18,7 @@ namespace {
 
 class DesignCli : public workcell::test::CliTest {
  protected:
-  static std::string cell(const std::string& name) {
-    return std::string(WORKCELL_SOURCE_DIR) + "/cells/" + name + ".toml";
-  }
+  static std::string cell(const std::string& name) { return workcell::test::source_dir() + "/cells/" + name + ".toml"; }
 };
 
 }  // namespace
@@ -80,7 +79,7 @@ TEST_F(DesignCli, MalformedCellIsRejectedWithFileLineAndKey) {
 TEST_F(DesignCli, AnAbsurdPartLengthIsRefusedNotAnsweredWithNan) {
   // Issue 15: length_mm = 1e308 printed -nan times, the verdict "over-sized" and exit 0.
   const auto bad = dir_ / "long.toml";
-  std::string text = slurp(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml");
+  std::string text = slurp(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml");
   const auto at = text.find("length_mm = 100.0");
   text.replace(at, 17, "length_mm = 1e308");
   std::ofstream(bad) << text;
@@ -105,7 +104,7 @@ TEST_F(DesignCli, ASpacingThatIsNoDistanceIsRefused) {
 }
 
 TEST_F(DesignCli, AScenarioAndItsCellFileHaveTheSameDesign) {
-  const auto scenario = run("design " + std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml --json");
+  const auto scenario = run("design " + workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml --json");
   const auto file = run("design " + cell("thesis-cell") + " --json");
   ASSERT_EQ(scenario.status, 0) << scenario.err;
   ASSERT_EQ(file.status, 0) << file.err;

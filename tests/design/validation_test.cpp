@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.hpp"
 #include "workcell/design/analysis.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
@@ -25,7 +26,7 @@ namespace {
 // delay mismatch, 1 % regulation) over 2 mm of synchronisation error, which is not what is tested.
 sim::Scenario thesis_cell(std::vector<std::string> overrides) {
   overrides.insert(overrides.begin(), {"robot.arm=cartesian-point", "simulation.sync_tolerance_mm=5"});
-  return sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml", overrides);
+  return sim::load_scenario(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml", overrides);
 }
 
 // A run and the model of the same cell, with the quantities both define.
@@ -151,7 +152,7 @@ TEST(AgainstSimulator, OptimalDistanceIsOptimalInSimulation) {
 
 TEST(AgainstSimulator, InfeasibleCellsAreReportedWithTheViolatedCondition) {
   // Appendix D: V_r/V_c = 0.4, 500 mm above the part.
-  const auto slow = sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/slow-robot-refused.toml");
+  const auto slow = sim::load_scenario(workcell::test::source_dir() + "/scenarios/slow-robot-refused.toml");
   const auto run = sim::simulate(slow);
   EXPECT_EQ(run.summary.status, "refused");
   EXPECT_THAT(run.summary.reason, HasSubstr("appendix D"));

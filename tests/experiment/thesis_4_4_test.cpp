@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "support/paths.hpp"
 #include "workcell/planning/reduced_torque.hpp"
 #include "workcell/sim/scenario.hpp"
 
@@ -187,9 +188,8 @@ TEST(SegmentBudget, IsTheThesissFormula) {
 }
 
 TEST(FirstInterceptionProblem, IsWhatTheModelSolved) {
-  const auto scenario =
-      workcell::sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml",
-                                   {"path.model=reduced-torque", "path.lead_mm=10"});
+  const auto scenario = workcell::sim::load_scenario(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml",
+                                                     {"path.model=reduced-torque", "path.lead_mm=10"});
   const auto run = workcell::sim::simulate(scenario);
   ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
   const auto p = first_interception_problem(run);
@@ -206,7 +206,7 @@ TEST(FirstInterceptionProblem, IsWhatTheModelSolved) {
 
 TEST(FirstInterceptionProblem, RefusedRunHasNone) {
   const auto scenario =
-      workcell::sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/slow-robot-refused.toml");
+      workcell::sim::load_scenario(workcell::test::source_dir() + "/scenarios/slow-robot-refused.toml");
   const auto run = workcell::sim::simulate(scenario);
   EXPECT_THROW(first_interception_problem(run), std::invalid_argument);
 }

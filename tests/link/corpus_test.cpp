@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "support.hpp"
+#include "support/paths.hpp"
 
 using namespace workcell::link;
 
 // The fuzzer's seed corpus is the encoding of every sample message: when the format changes, this
 // fails until the corpus is regenerated (scripts/fuzz --corpus).
 TEST(FuzzCorpus, IsTheEncodingOfEveryMessage) {
-  const std::filesystem::path directory = std::filesystem::path(WORKCELL_SOURCE_DIR) / "fuzz/corpus/link";
+  const std::filesystem::path directory = std::filesystem::path(workcell::test::source_dir()) / "fuzz/corpus/link";
   std::set<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(directory)) files.insert(entry.path().filename());
 

@@ -5,13 +5,14 @@
 
 #include <filesystem>
 
+#include "support/paths.hpp"
 #include "workcell/config/reader.hpp"
 #include "workcell/sim/scenario.hpp"
 
 namespace workcell::placement {
 namespace {
 
-const std::filesystem::path kSource = WORKCELL_SOURCE_DIR;
+const std::filesystem::path kSource = workcell::test::source_dir();
 
 control::ControllerConfig controller(bool feedback) {
   const auto file = kSource / (feedback ? "scenarios/thesis-cell-feedback.toml" : "scenarios/thesis-cell-100.toml");

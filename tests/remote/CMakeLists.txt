@@ -2,8 +2,6 @@
 add_executable(remote_tests cell_link_test.cpp)
 target_link_libraries(remote_tests PRIVATE workcell_options workcell_test_support nlohmann_json::nlohmann_json
   GTest::gtest_main)
-target_compile_definitions(remote_tests PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  WORKCELL_CLI="$<TARGET_FILE:workcell>")
 add_dependencies(remote_tests workcell)
 gtest_discover_tests(remote_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 workcell_test(remote_port_tests SOURCES cell_link_ports_test.cpp DEPENDS workcell_remote)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 #include "workcell/robot/dynamics.hpp"
 #include "workcell/robot/kinematics.hpp"
 
@@ -33,7 +34,7 @@ TEST_F(RobotCli, ForwardKinematicsAtQzIsTheLShape) {
   EXPECT_NEAR(j["position_m"][2].get<double>(), 0.4318, 1e-12);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(j["rotation"][r][c].get<double>(), r == c ? 1.0 : 0.0, 1e-12);
-  const json rad = ok("fk --model " + std::string(WORKCELL_SOURCE_DIR) +
+  const json rad = ok("fk --model " + workcell::test::source_dir() +
                       "/robots/puma560.toml --q-rad 0,0.7853981633974483,3.141592653589793,0,0.7853981633974483,0");
   const Vec3 qn = Kinematics(load_robot(resolve_robot("puma560")))
                       .forward(*load_robot(resolve_robot("puma560")).pose("qn"))
@@ -127,7 +128,7 @@ TEST_F(RobotCli, BadInputIsRefusedWithAClearMessage) {
   EXPECT_NE(r.err.find("--position-m: 1e+300 is not a number in [-100, 100]"), std::string::npos) << r.err;
 
   const auto bad = dir_ / "bad-robot.toml";
-  std::string text = test::slurp(std::string(WORKCELL_SOURCE_DIR) + "/robots/puma560.toml");
+  std::string text = test::slurp(workcell::test::source_dir() + "/robots/puma560.toml");
   text.replace(text.find("a_m = 0.4318"), 12, "a_m = \"long\"");
   std::ofstream(bad) << text;
   r = run_robot("fk --model " + bad.string() + " --q-deg 0,0,0,0,0,0");

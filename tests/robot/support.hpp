@@ -3,12 +3,13 @@
 #include <filesystem>
 #include <random>
 
+#include "support/paths.hpp"
 #include "workcell/robot/model.hpp"
 
 namespace workcell::robot::support {
 
 inline std::filesystem::path robot_file(const char* name) {
-  return std::filesystem::path(WORKCELL_SOURCE_DIR) / "robots" / (std::string(name) + ".toml");
+  return std::filesystem::path(workcell::test::source_dir()) / "robots" / (std::string(name) + ".toml");
 }
 inline RobotModel puma560() { return load_robot(robot_file("puma560")); }
 inline RobotModel puma560_thesis() { return load_robot(robot_file("puma560-thesis")); }

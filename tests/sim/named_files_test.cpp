@@ -12,6 +12,7 @@
 #include <regex>
 #include <string>
 
+#include "support/paths.hpp"
 #include "test_scenarios.hpp"
 #include "workcell/config/data_directory.hpp"
 #include "workcell/config/reader.hpp"
@@ -75,7 +76,7 @@ class NamedFiles : public ::testing::Test {
   fs::path root_, cells_, previous_;
 };
 
-const fs::path kSource = WORKCELL_SOURCE_DIR;
+const fs::path kSource = workcell::test::source_dir();
 
 TEST_F(NamedFiles, ARobotFileIsFoundFromTheScenariosFolder) {
   auto robot = read(kSource / "robots" / "puma560.toml");

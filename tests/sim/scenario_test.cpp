@@ -8,6 +8,7 @@
 #include <fstream>
 #include <regex>
 
+#include "support/paths.hpp"
 #include "test_scenarios.hpp"
 #include "workcell/config/reader.hpp"
 
@@ -51,7 +52,7 @@ std::string error_after(const std::string& pattern, const std::string& replaceme
 
 TEST(Scenario, EveryShippedScenarioLoads) {
   int n = 0;
-  for (const auto& f : std::filesystem::directory_iterator(std::string(WORKCELL_SOURCE_DIR) + "/scenarios")) {
+  for (const auto& f : std::filesystem::directory_iterator(workcell::test::source_dir() + "/scenarios")) {
     if (f.path().extension() != ".toml") continue;
     EXPECT_NO_THROW(load_scenario(f.path())) << f.path();
     ++n;

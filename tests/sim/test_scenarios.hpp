@@ -3,12 +3,13 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.hpp"
 #include "workcell/sim/scenario.hpp"
 
 namespace workcell::sim::test_support {
 
 inline std::string scenario_path(const std::string& name) {
-  return std::string(WORKCELL_SOURCE_DIR) + "/scenarios/" + name + ".toml";
+  return workcell::test::source_dir() + "/scenarios/" + name + ".toml";
 }
 
 // The thesis cell with the plant exactly as the controller assumes it: no quantisation, no noise,

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "support/paths.hpp"
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
@@ -60,7 +61,7 @@ CliRun CliTest::run(std::string_view args, const std::vector<std::string>& envir
   const TempDir capture;
   std::string command = "env";
   for (const auto& setting : environment) command.append(" ").append(shell_quoted(setting));
-  command.append(" ").append(shell_quoted(WORKCELL_CLI)).append(" ").append(args);
+  command.append(" ").append(shell_quoted(workcell_cli())).append(" ").append(args);
   command.append(" >").append(shell_quoted((capture / "stdout").string()));
   command.append(" 2>").append(shell_quoted((capture / "stderr").string()));
   const int status = std::system(command.c_str());

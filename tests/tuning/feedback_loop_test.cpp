@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "support/paths.hpp"
 #include "workcell/config/reader.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
@@ -16,7 +17,7 @@ namespace {
 
 sim::RunResult run(const std::string& scenario, std::vector<std::string> overrides = {}) {
   return sim::simulate(
-      sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/" + scenario + ".toml", overrides));
+      sim::load_scenario(workcell::test::source_dir() + "/scenarios/" + scenario + ".toml", overrides));
 }
 
 // Mean of the true x error over a third of the synchronisation (0, 1, 2).
@@ -93,7 +94,7 @@ TEST(FeedbackLoop, NeverDrivesACommandBeyondTheRobotsLimits) {
 }
 
 TEST(FeedbackLoop, NeedsAnArmWithCounters) {
-  EXPECT_THROW(sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-feedback.toml",
+  EXPECT_THROW(sim::load_scenario(workcell::test::source_dir() + "/scenarios/thesis-cell-feedback.toml",
                                   {"robot.arm=cartesian-point"}),
                config::Error);
 }

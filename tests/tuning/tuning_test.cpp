@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 #include "workcell/config/reader.hpp"
 
 using namespace workcell;
@@ -13,7 +14,7 @@ using namespace workcell;
 namespace {
 
 sim::Scenario thesis(std::vector<std::string> o = {}) {
-  return sim::load_scenario(std::string(WORKCELL_SOURCE_DIR) + "/scenarios/thesis-cell-100.toml", o);
+  return sim::load_scenario(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml", o);
 }
 
 TEST(Tuning, ContinuousCycleFindsTheUltimateGainAndPeriod) {
@@ -77,7 +78,7 @@ TEST(Tuning, ACycleThatNeverSynchronisesIsNamedNotBlamedOnTheGain) {
 using TuningCli = test::CliTest;
 
 TEST_F(TuningCli, AStoppedBeltIsInvalidInput) {
-  const auto r = run(std::string("tune ") + WORKCELL_SOURCE_DIR +
+  const auto r = run(std::string("tune ") + workcell::test::source_dir() +
                      "/scenarios/thesis-cell-100.toml --set conveyor.speed_mm_s=0 --json");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("conveyor.speed_mm_s: tuning closes the feedback loop"));
@@ -85,7 +86,7 @@ TEST_F(TuningCli, AStoppedBeltIsInvalidInput) {
 }
 
 TEST_F(TuningCli, PrintsTheJsonTheIssueNames) {
-  const auto r = run(std::string("tune ") + WORKCELL_SOURCE_DIR + "/scenarios/thesis-cell-100.toml --json");
+  const auto r = run(std::string("tune ") + workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["ku"].is_number());
