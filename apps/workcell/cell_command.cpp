@@ -34,6 +34,10 @@ void serve(const ServeOptions& o) {
     fmt::print("listening on 127.0.0.1:{}\n", port);
     std::fflush(stdout);
   });
+  for (const auto& m : report.missed)
+    fmt::print("  missed period {}: {}\n", m.period,
+               m.answer_after_ms ? fmt::format("its command came {:.1f} ms after the state", *m.answer_after_ms)
+                                 : std::string("no command for it came"));
   const auto& c = report.counters;
   fmt::print("cell: {} ({} robot periods; commands applied {}, missed {}, late {}, refused {})\n", report.end,
              report.periods, report.commands_applied, report.commands_missed, report.commands_late,

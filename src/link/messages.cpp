@@ -1,5 +1,7 @@
 #include "workcell/link/messages.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "text.hpp"
@@ -19,6 +21,19 @@ std::string_view to_string(MessageType type) {
     case MessageType::cell_truth: return "cell_truth";
   }
   return "unknown";
+}
+
+std::string describe(FaultCode code) {
+  switch (code) {
+    case FaultCode::none: return "no fault";
+    case FaultCode::command_timeout: return "command timeout (no valid command in time)";
+    case FaultCode::joint_limit: return "joint limit";
+    case FaultCode::singularity: return "singularity";
+    case FaultCode::servo: return "servo fault";
+    case FaultCode::emergency_stop: return "emergency stop";
+    case FaultCode::stop_requested: return "stop requested by the controller";
+  }
+  return fmt::format("robot-specific fault {:#06x}", static_cast<std::uint16_t>(code));
 }
 
 RefusalDetail RefusalDetail::of(std::string_view text) {

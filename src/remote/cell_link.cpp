@@ -1,5 +1,7 @@
 #include "workcell/remote/cell_link.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace workcell::remote {
@@ -38,6 +40,13 @@ void CellLink::update(const link::RobotState& state) {
     if (last_sent_ != plant::AlterCounts{0, 0, 0}) ++resent_;
   }
   robot_ = state;
+  if (state.fault && !first_fault_) first_fault_ = state;
+}
+
+std::string CellLink::fault_detail() const {
+  if (!first_fault_) return "";
+  return fmt::format("the robot reported a fault in period {}: {}", first_fault_->cycle,
+                     link::describe(first_fault_->fault_code));
 }
 
 plant::AlterCounts CellLink::take_command() {

@@ -98,6 +98,10 @@ class EmulatedCell final : public control::Task {
     // Only the answer to the state of the open period acts, once; anything else is late.
     if (command.state_sequence != open_state_sequence_ || commanded_ || stopped_) {
       ++report_.commands_late;
+      if (command.state_sequence == missed_state_sequence_ && !report_.missed.empty() &&
+          report_.missed.back().period == missed_period_ && !report_.missed.back().answer_after_ms)
+        report_.missed.back().answer_after_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - missed_state_sent_at_).count();
       return;
     }
     commanded_ = true;
@@ -155,6 +159,12 @@ class EmulatedCell final : public control::Task {
     if (k > 0 && !commanded_ && !stopped_) {
       ++report_.commands_missed;
       last_result_ = link::CommandResult::missed;
+      if (report_.missed.size() < EmulatorReport::kMissedListed) {
+        report_.missed.push_back({open_period_, std::nullopt});
+        missed_period_ = open_period_;
+        missed_state_sequence_ = open_state_sequence_;
+        missed_state_sent_at_ = state_sent_at_.value_or(Clock::now());
+      }
       if (report_.commands_applied > 0 && ++periods_without_command_ >= options_.command_timeout_periods) {
         // No valid command for N periods: the robot holds (every later increment is zero) and says so.
         stopped_ = true;
@@ -205,6 +215,10 @@ class EmulatedCell final : public control::Task {
   std::int64_t detection_counts_ = 0;
   std::uint32_t open_state_sequence_ = 0;
   std::optional<Clock::time_point> state_sent_at_;  // of the open period's robot state
+  // The last period listed as missed, for the time its answer came.
+  std::uint64_t missed_period_ = 0;
+  std::uint32_t missed_state_sequence_ = 0;
+  Clock::time_point missed_state_sent_at_;
   Clock::duration period_ = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(scenario_.plant.motion_controller.sample_period));
   std::uint64_t open_period_ = 0;

@@ -473,7 +473,7 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
   if (remote_vision) out.vision = remote_vision->report();
   const auto preset = cell.preset_angles();
   const bool counters = s.plant.arm.has_joints() && s.controller.counter_model && s.controller.counter_model->encoders;
-  sim::PlantDetails details{cell.refusal_detail(), cell.faulted() ? "the robot reported a fault" : ""};
+  sim::PlantDetails details{cell.refusal_detail(), cell.fault_detail()};
   out.run = recorder.finish(details, counters ? std::optional(robot::Joints(preset.data())) : std::nullopt);
   if (out.link_lost && out.run.summary.status == "timeout") {
     out.run.summary.status = "aborted";

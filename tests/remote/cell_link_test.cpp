@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 extern char** environ;
 
@@ -28,7 +29,7 @@ using namespace std::chrono_literals;
 class Background {
  public:
   Background(std::vector<std::string> args, std::filesystem::path out) : out_(std::move(out)) {
-    args.insert(args.begin(), WORKCELL_CLI);
+    args.insert(args.begin(), workcell::test::workcell_cli());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -36,7 +37,7 @@ class Background {
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, WORKCELL_CLI, &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    if (posix_spawn(&pid_, argv.front(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&actions);
   }
   ~Background() {
@@ -65,9 +66,10 @@ class Background {
 class CellLink : public CliTest {
  protected:
   // Starts the emulator on a free port; returns "127.0.0.1:PORT" once it listens.
-  std::string serve(const std::string& scenario) {
-    emulator_ = std::make_unique<Background>(
-        std::vector<std::string>{"cell", "serve", scenario, "--listen", "127.0.0.1:0"}, dir_ / "cell.log");
+  std::string serve(const std::string& scenario, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"cell", "serve", scenario, "--listen", "127.0.0.1:0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    emulator_ = std::make_unique<Background>(args, dir_ / "cell.log");
     EXPECT_TRUE(emulator_->started());
     const std::regex listening("listening on (127\\.0\\.0\\.1:[0-9]+)");
     for (int i = 0; i < 500; ++i) {  // 10 s at most for it to start
@@ -90,7 +92,7 @@ class CellLink : public CliTest {
   std::unique_ptr<Background> emulator_;
 };
 
-const std::string kFeedback = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-feedback.toml";
+const std::string kFeedback = workcell::test::source_dir() + "/scenarios/thesis-cell-feedback.toml";
 
 TEST_F(CellLink, TwoProcessesSynchroniseAsTheSimulatorDoes) {
   const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
@@ -112,7 +114,7 @@ TEST_F(CellLink, TwoProcessesSynchroniseAsTheSimulatorDoes) {
   EXPECT_EQ(rt["link"]["accepted"], rt["link"]["received"]);  // nothing the cell sent was dropped
 }
 
-const std::string kFeedbackProcess = WORKCELL_SOURCE_DIR "/placement/feedback-process.toml";
+const std::string kFeedbackProcess = workcell::test::source_dir() + "/placement/feedback-process.toml";
 
 // The synchronisation error of two runs' summaries, within 0.1 mm.
 void expect_same_synchronisation(const nlohmann::json& a, const nlohmann::json& b) {
@@ -144,9 +146,8 @@ TEST_F(CellLink, TheFeedbackTaskInAThirdProcessOverDdsSynchronisesAsTheSimulator
 TEST_F(CellLink, WithoutACellTheRunStartsTheEmulatorAndRunsTheFeedbackOnAThreadOfItsOwn) {
   const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
   ASSERT_EQ(sim.status, 0) << sim.err;
-  const auto r =
-      run("run " + kFeedback + " --quiet --placement " WORKCELL_SOURCE_DIR "/placement/feedback-thread.toml --out " +
-          (dir_ / "run").string());
+  const auto r = run("run " + kFeedback + " --quiet --placement " + workcell::test::source_dir() +
+                     "/placement/feedback-thread.toml --out " + (dir_ / "run").string());
   ASSERT_EQ(r.status, 0) << r.err;
   expect_same_synchronisation(json(dir_ / "sim/summary.json")["sync_error_mm"],
                               json(dir_ / "run/summary.json")["sync_error_mm"]);
@@ -164,7 +165,7 @@ TEST_F(CellLink, TheThesisPlacementRunsVisionAndFeedbackInProcessesOfTheirOwnAsT
   const auto cell = serve(kFeedback);
   // Image analysis on the host, the path with the link, the feedback loop apart (fig. 3.13): the
   // only change from the two-process test is the placement file.
-  auto ctl = controller(kFeedback, cell, {"--placement", WORKCELL_SOURCE_DIR "/placement/thesis.toml"});
+  auto ctl = controller(kFeedback, cell, {"--placement", workcell::test::source_dir() + "/placement/thesis.toml"});
   ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
   EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
   const auto a = json(dir_ / "sim/summary.json");
@@ -185,9 +186,8 @@ TEST_F(CellLink, TheThesisPlacementRunsVisionAndFeedbackInProcessesOfTheirOwnAsT
 TEST_F(CellLink, WithoutACellTheRunStartsTheEmulatorAndRunsTheVisionOnAThreadOfItsOwn) {
   const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
   ASSERT_EQ(sim.status, 0) << sim.err;
-  const auto r =
-      run("run " + kFeedback + " --quiet --placement " WORKCELL_SOURCE_DIR "/placement/vision-thread.toml --out " +
-          (dir_ / "run").string());
+  const auto r = run("run " + kFeedback + " --quiet --placement " + workcell::test::source_dir() +
+                     "/placement/vision-thread.toml --out " + (dir_ / "run").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto a = json(dir_ / "sim/summary.json");
   const auto b = json(dir_ / "run/summary.json");
@@ -224,11 +224,16 @@ TEST_F(CellLink, TheControllerAbortsAndSaysWhyWhenTheFeedbackProcessIsKilled) {
 TEST_F(CellLink, ABurstOfBadPacketsIsDroppedAndCountedAndTheMotionIsUnaffected) {
   const auto sim = run("simulate " + kFeedback + " --quiet --out " + (dir_ / "sim").string());
   ASSERT_EQ(sim.status, 0) << sim.err;
-  const auto cell = serve(kFeedback);
-  auto ctl = controller(kFeedback, cell, {"--chaos-packets", "10000"});
-  ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
+  // What is under test is the decoder and the session, not this machine's scheduling: both sides
+  // run at real-time priority where permitted, and the robot waits 8 periods before it holds. (In
+  // CI this test's robot once faulted near the end of the cycle, most likely on the 2-period
+  // command timeout while the virtual machine stalled; the summary's reason now names the fault.)
+  const auto cell = serve(kFeedback, {"--fifo-priority", "85", "--command-timeout-periods", "8"});
+  auto ctl = controller(kFeedback, cell, {"--chaos-packets", "10000", "--fifo-priority", "80"});
+  const int status = ctl->wait();
   ASSERT_EQ(emulator_->wait(), 0);
   const auto log = emulator_->output();
+  ASSERT_EQ(status, 0) << ctl->output() << slurp(dir_ / "run/summary.json") << slurp(dir_ / "run/runtime.json") << log;
   // The commands applied (one per robot period; a loaded machine may make the odd one late), every
   // bad packet dropped by its kind.
   std::smatch m;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -76,6 +77,7 @@ enum class FaultCode : std::uint16_t {
   stop_requested = 6,  // the controller's command asked for a stop
 };
 inline constexpr std::uint16_t kFirstRobotFaultCode = 0x8000;
+std::string describe(FaultCode code);  // "command timeout (…)"; a robot's own code in hex
 
 // What happened to the command for the previous period.
 enum class CommandResult : std::uint16_t {

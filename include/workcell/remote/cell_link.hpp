@@ -31,6 +31,8 @@ class CellLink final : public plant::RobotPort,
   // robot missed, within its limit per period (the rest goes with the next commands).
   plant::AlterCounts take_command();
   std::uint64_t resent_commands() const { return resent_; }
+  // The first fault the robot reported, said with its period ("" before any).
+  std::string fault_detail() const;
 
   control::ControllerPorts ports() { return {*this, *this, *this, this}; }
   const std::optional<link::RobotState>& robot_state() const { return robot_; }
@@ -62,6 +64,7 @@ class CellLink final : public plant::RobotPort,
  private:
   link::RobotConfig config_;
   std::optional<link::RobotState> robot_;
+  std::optional<link::RobotState> first_fault_;
   std::optional<link::SensorState> sensor_;
   std::optional<link::PartAnalysis> analysis_;
   std::optional<link::CellTruth> truth_;

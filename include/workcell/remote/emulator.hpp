@@ -30,13 +30,21 @@ struct EmulatorOptions {
   std::vector<int> cpus;
 };
 
+// A period that ended without its command, and when the answer to its state came, if it did.
+struct MissedPeriod {
+  std::uint64_t period = 0;
+  std::optional<double> answer_after_ms;  // from the state's sending to its command's arrival
+};
+
 struct EmulatorReport {
   link::LinkCounters counters;  // of every datagram from the controller
   std::uint64_t periods = 0;    // robot states sent
   std::uint64_t commands_applied = 0;
-  std::uint64_t commands_missed = 0;                 // periods that ended without a valid command
-  std::uint64_t commands_late = 0;                   // valid packets answering an older state: dropped
-  std::uint64_t commands_refused = 0;                // over the speed limit: the robot held
+  std::uint64_t commands_missed = 0;   // periods that ended without a valid command
+  std::uint64_t commands_late = 0;     // valid packets answering an older state: dropped
+  std::uint64_t commands_refused = 0;  // over the speed limit: the robot held
+  std::vector<MissedPeriod> missed;    // the first kMissedListed of them
+  static constexpr std::size_t kMissedListed = 8;
   std::optional<std::uint64_t> last_command_period;  // the robot period of the last command applied
   std::optional<std::uint64_t> stop_period;          // the robot period in which it stopped
   bool command_timeout = false;                      // the robot stopped: no valid command for N periods
