@@ -24,6 +24,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# SHA-256 of the scenario in run.json (libcrypto's EVP).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 if(WORKCELL_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
+#include "run_outputs.hpp"
+#include "run_record.hpp"
 #include "workcell/design/report.hpp"
 #include "workcell/geometry/units.hpp"
 
@@ -24,9 +26,6 @@ struct DesignOptions {
   std::string out;
   std::optional<double> spacing_mm;
 };
-
-// An infeasible cell is an answer, not an error: it is printed, and the exit status says so.
-constexpr int infeasible_status = 3;
 
 // Parts on a belt are at least a millimetre and at most 100 m apart; nan, inf and 0 are refused.
 constexpr double kMinSpacingMm = 1, kMaxSpacingMm = 1e5;
@@ -47,13 +46,13 @@ const CLI::Validator kSpacing(
 void run_design(const DesignOptions& o) {
   const auto cell = design::load_cell(o.cell);
   const auto report = design::make_report(cell, o.spacing_mm ? std::optional(*o.spacing_mm * units::mm) : std::nullopt);
+  // An infeasible cell is an answer, not an error: it is printed, and the exit status says so.
+  const auto status = report.design.verdict == design::Verdict::infeasible ? ExitStatus::refused : ExitStatus::ok;
   if (o.sweep) {
     const std::filesystem::path dir = o.out;
     std::filesystem::create_directories(dir);
-    const auto path = dir / "design.html";
-    std::ofstream f(path, std::ios::binary);
-    f << design::sweep_html(report);
-    if (!f) throw std::runtime_error("cannot write " + path.string());
+    write_file(dir / "design.html", design::sweep_html(report));
+    write_file(dir / "run.json", run_json({o.cell, {}}, status));
   }
   if (o.json)
     fmt::print("{}\n", design::to_json(report).dump(2));
@@ -61,7 +60,7 @@ void run_design(const DesignOptions& o) {
     fmt::print("{}", design::to_text(report));
   if (o.sweep && !o.json) fmt::print("  wrote {}\n", (std::filesystem::path(o.out) / "design.html").string());
   std::fflush(stdout);
-  if (report.design.verdict == design::Verdict::infeasible) throw CLI::RuntimeError(infeasible_status);
+  exit_with(status);
 }
 
 }  // namespace
@@ -70,7 +69,7 @@ void register_design_command(CLI::App& app) {
   auto opts = std::make_shared<DesignOptions>();
   auto* cmd = app.add_subcommand(
       "design", "Design a cell (appendix J): intercept and productive time, idle time, the optimal camera-robot "
-                "distance D* and the verdict; exit status 3 when the cell has no solution");
+                "distance D* and the verdict; exit status 5 when the cell has no solution");
   cmd->add_option("cell", opts->cell, "Cell file or scenario (TOML, docs/design.md)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -78,7 +77,8 @@ void register_design_command(CLI::App& app) {
   cmd->add_option("--spacing", opts->spacing_mm, "Rate a stream of parts this far apart on the belt (mm)")
       ->check(kSpacing);
   auto* out = cmd->add_option("--out", opts->out, "Directory for design.html (with --sweep)");
-  cmd->add_flag("--sweep", opts->sweep, "Write the sweep report with the paper's figures to DIR/design.html")
+  cmd->add_flag("--sweep", opts->sweep,
+                "Write the sweep report with the paper's figures to DIR/design.html (and DIR/run.json)")
       ->needs(out);
   cmd->callback([opts] { run_design(*opts); });
 }

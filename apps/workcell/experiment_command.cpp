@@ -2,13 +2,15 @@
 #include <fmt/core.h>
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
+#include "run_outputs.hpp"
+#include "run_record.hpp"
 #include "workcell/experiment/experiment.hpp"
 
 namespace workcell::cli {
@@ -29,12 +31,9 @@ void run_experiment(const ExperimentOptions& o) {
   if (!o.out.empty()) {
     const std::filesystem::path dir = o.out;
     std::filesystem::create_directories(dir);
-    for (const auto& [name, content] :
-         {std::pair{"experiment.json", json.dump(2) + "\n"}, std::pair{"report.html", experiment::to_html(e)}}) {
-      std::ofstream f(dir / name, std::ios::binary);
-      f << content;
-      if (!f) throw std::runtime_error("cannot write " + (dir / name).string());
-    }
+    write_file(dir / "experiment.json", json.dump(2) + "\n");
+    write_file(dir / "report.html", experiment::to_html(e));
+    write_file(dir / "run.json", run_json({}, ExitStatus::ok));
   }
   if (o.json) {
     fmt::print("{}\n", json.dump(2));
@@ -59,7 +58,7 @@ void register_experiment_command(CLI::App& app) {
                                                    list);
   cmd->add_option("id", opts->id, "The experiment")->required()->check(CLI::IsMember(ids));
   cmd->add_option("--out", opts->out,
-                  "Write DIR/experiment.json (the tables as data) and DIR/report.html (with figures)");
+                  "Write DIR/experiment.json (the tables as data), DIR/report.html (with figures) and DIR/run.json");
   cmd->add_flag("--json", opts->json, "Print experiment.json instead of the text tables");
   cmd->callback([opts] { run_experiment(*opts); });
 }

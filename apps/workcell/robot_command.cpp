@@ -1,5 +1,6 @@
 // workcell robot fk|ik|jacobian|rne|inertia --model NAME ...: the arm model from the command line,
-// printed as JSON (SI units; joint angles in degrees where the option says so).
+// printed as JSON: positions in mm and angles in degrees unless an option's or key's name says
+// otherwise (docs/cli.md#units).
 #include <fmt/core.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "workcell/geometry/units.hpp"
 #include "workcell/robot/dynamics.hpp"
 #include "workcell/robot/kinematics.hpp"
@@ -81,16 +83,16 @@ void print(const json& j) { fmt::print("{}\n", j.dump(2)); }
 
 void run_fk(const RobotOptions& o) {
   const robot::Pose p = robot::Kinematics(load(o)).forward(joint_angles(o));
-  print({{"position_m", list(p.position)}, {"rotation", rows(p.rotation)}});
+  print({{"position_mm", list(p.position, 1 / units::mm)}, {"rotation", rows(p.rotation)}});
 }
 
 void run_ik(const RobotOptions& o) {
   const robot::Kinematics kin(load(o));
   const auto filter = robot::ConfigurationFilter::parse(o.config);
-  const auto xyz = checked(o.position, 3, "--position-m", "x,y,z in metres", 100);
+  const auto xyz = checked(o.position, 3, "--position-mm", "x,y,z in mm", 1e5);
   const auto rpy = checked(o.rpy_deg, 3, "--rpy-deg", "roll,pitch,yaw in degrees about the fixed x, y, z axes", 3600);
   const robot::Pose target =
-      robot::Pose::from_xyz_rpy({xyz[0], xyz[1], xyz[2]}, Vec3(rpy[0], rpy[1], rpy[2]) * units::deg);
+      robot::Pose::from_xyz_rpy(Vec3(xyz[0], xyz[1], xyz[2]) * units::mm, Vec3(rpy[0], rpy[1], rpy[2]) * units::deg);
   const robot::IkSolutions all = kin.inverse(target);
   json solutions = json::array();
   for (const robot::IkSolution& s : all) {
@@ -105,10 +107,13 @@ void run_ik(const RobotOptions& o) {
   json out{{"solutions", solutions}};
   if (all.count == 0) out["failure"] = std::string(robot::describe(all.failure));
   print(out);
+  if (solutions.empty()) exit_with(ExitStatus::refused);  // no solution: said by the exit status too
 }
 
 void run_jacobian(const RobotOptions& o) {
-  print({{"jacobian", rows(robot::Kinematics(load(o)).jacobian(joint_angles(o)))}});
+  Eigen::MatrixXd j = robot::Kinematics(load(o)).jacobian(joint_angles(o));
+  j.topRows(3) /= units::mm;  // the tool's velocity in mm/s per rad/s
+  print({{"jacobian", rows(j)}});
 }
 
 // Friction only enters torques, so the inertia matrix does not ask the file for it.
@@ -160,21 +165,23 @@ void register_robot_command(CLI::App& app) {
   cmd->require_subcommand(1);
   auto o = std::make_shared<RobotOptions>();
 
-  auto* fk = cmd->add_subcommand("fk", "Forward kinematics: the tool pose in the base frame");
+  auto* fk = cmd->add_subcommand("fk", "Forward kinematics: the tool pose in the base frame (position in mm)");
   add_model(fk, *o);
   add_joints(fk, *o);
   fk->callback([o] { run_fk(*o); });
 
-  auto* ik = cmd->add_subcommand("ik", "Inverse kinematics: every configuration reaching a tool pose");
+  auto* ik = cmd->add_subcommand(
+      "ik", "Inverse kinematics: every configuration reaching a tool pose; exit status 5 when there is none");
   add_model(ik, *o);
-  ik->add_option("--position-m", o->position, "tool position x,y,z in the base frame")->required()->delimiter(',');
+  ik->add_option("--position-mm", o->position, "tool position x,y,z in the base frame")->required()->delimiter(',');
   ik->add_option("--rpy-deg", o->rpy_deg, "tool orientation: roll,pitch,yaw about the base's x, y, z")
       ->required()
       ->delimiter(',');
   ik->add_option("--config", o->config, "only these: l/r (arm), u/d (elbow), n/f (wrist), e.g. lun");
   ik->callback([o] { run_ik(*o); });
 
-  auto* jac = cmd->add_subcommand("jacobian", "Geometric Jacobian at the tool: rows v then omega, base frame");
+  auto* jac = cmd->add_subcommand(
+      "jacobian", "Geometric Jacobian at the tool: rows v (mm/s per rad/s) then omega (rad/s per rad/s), base frame");
   add_model(jac, *o);
   add_joints(jac, *o);
   jac->callback([o] { run_jacobian(*o); });

@@ -13,8 +13,10 @@
 
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "options.hpp"
 #include "run_outputs.hpp"
+#include "run_record.hpp"
 #include "workcell/placement/placement.hpp"
 #include "workcell/remote/feedback_host.hpp"
 #include "workcell/remote/remote_controller.hpp"
@@ -78,11 +80,11 @@ struct HostReports {
   std::optional<remote::FeedbackHostReport> feedback;
 };
 
-// Each returns the run's exit status (run_exit_status).
-int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
-                     const std::string& cell, const Scheduling& link_thread,
-                     const std::optional<remote::TasksElsewhere>& elsewhere,
-                     const std::function<HostReports()>& finish_elsewhere) {
+// Each returns the run's exit status.
+ExitStatus run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
+                            const std::string& cell, const Scheduling& link_thread,
+                            const std::optional<remote::TasksElsewhere>& elsewhere,
+                            const std::function<HostReports()>& finish_elsewhere) {
   remote::RemoteOptions options;
   options.cell = link::LoopbackAddress::parse(cell);
   options.chaos_packets = o.chaos_packets;
@@ -126,7 +128,7 @@ int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const s
       j["feedback_elsewhere"]["host"]["stale_status"] = h->stale_status;
     }
   }
-  write_run_outputs(dir, result.run, o.quiet, j.dump(2) + "\n");
+  write_run_outputs(dir, result.run, {o.scenario, o.overrides}, o.quiet, j.dump(2) + "\n");
   if (!o.quiet && o.stats) {
     fmt::print("  state to command: {}\n", j["state_to_command"].dump());
     for (const char* key : {"vision_elsewhere", "feedback_elsewhere"})
@@ -135,14 +137,15 @@ int run_against_cell(const RunOptions& o, const sim::Scenario& scenario, const s
   return run_exit_status(result.run.summary);
 }
 
-int run_in_process(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
-                   const Scheduling& link_thread) {
+ExitStatus run_in_process(const RunOptions& o, const sim::Scenario& scenario, const std::filesystem::path& dir,
+                          const Scheduling& link_thread) {
   sim::RealtimeOptions options;
   options.fifo_priority = link_thread.fifo_priority;
   options.cpus = link_thread.cpus;
   options.lock_memory = o.lock_memory;
   const auto result = sim::run_realtime(scenario, options);
-  write_run_outputs(dir, result.run, o.quiet, runtime::to_json(result.runtime).dump(2) + "\n");
+  write_run_outputs(dir, result.run, {o.scenario, o.overrides}, o.quiet,
+                    runtime::to_json(result.runtime).dump(2) + "\n");
   if (!o.quiet) {
     // Said once, clearly: what this machine did not allow (CI runs without real-time privileges).
     for (const auto& line : result.runtime.not_applied) fmt::print("  not applied: {}\n", line);
@@ -193,13 +196,13 @@ void print_host(const RunOptions& o, const char* task, const remote::HostReport&
 }
 
 // A process of the placement that is not the link process: its tasks, each on its thread.
-int run_hosts_process(const RunOptions& o, const sim::Scenario& scenario, const placement::Placement& p,
-                      const placement::Layout& layout, std::size_t process, const std::string& session) {
+ExitStatus run_hosts_process(const RunOptions& o, const sim::Scenario& scenario, const placement::Placement& p,
+                             const placement::Layout& layout, std::size_t process, const std::string& session) {
   const bool vision = layout.vision_elsewhere() && layout.vision.process == process;
   const bool feedback = layout.feedback_elsewhere() && layout.feedback->process == process;
   if (!vision && !feedback) {
     if (!o.quiet) fmt::print("process {}: no task of this scenario runs here\n", o.process);
-    return 0;
+    return ExitStatus::ok;
   }
   const auto& threads = p.processes[process].threads;
   std::atomic<bool> never{false};
@@ -215,12 +218,13 @@ int run_hosts_process(const RunOptions& o, const sim::Scenario& scenario, const 
   }
   if (vision_host)
     if (const auto r = vision_host->join()) print_host(o, "vision", *r, "");
-  return 0;
+  return ExitStatus::ok;
 }
 
-int run_realtime(const RunOptions& o) {
+ExitStatus run_realtime(const RunOptions& o) {
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
-  const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
+  const std::filesystem::path dir =
+      o.out.empty() ? default_output_directory(scenario.output.directory, o.overrides) : std::filesystem::path(o.out);
   const auto p = o.placement.empty() ? placement::single_thread() : placement::load(o.placement);
   const auto layout = placement::resolve(p, scenario.controller);
   // Processes started by hand meet on the placement's name; those this process starts, on its own.
@@ -315,7 +319,8 @@ void register_run_command(CLI::App& app) {
              "cell stepped in real time in this process");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
   add_overrides_option(cmd, opts->overrides);
-  cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
+  cmd->add_option("--out", opts->out,
+                  "Output directory (default: the scenario's output.directory, +HASH of the overrides with --set)");
   cmd->add_option("--placement", opts->placement,
                   "Placement file (TOML): the processes and threads the tasks run on (docs/runtime.md); default: "
                   "every task on one thread");
@@ -336,9 +341,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_flag("--stats", opts->stats, "Print the per-task statistics of runtime.json");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
   // Anything but a cycle that met its tolerances is said by the exit status too (docs/formats.md).
-  cmd->callback([opts] {
-    if (const int status = run_realtime(*opts); status != 0) throw CLI::RuntimeError(status);
-  });
+  cmd->callback([opts] { exit_with(run_realtime(*opts)); });
 }
 
 }  // namespace workcell::cli

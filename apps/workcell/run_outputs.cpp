@@ -10,7 +10,6 @@
 #include <iterator>
 #include <stdexcept>
 #include <string_view>
-#include <utility>
 
 #include "workcell/report/run_report.hpp"
 #include "workcell/sim/output.hpp"
@@ -23,21 +22,13 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
   if (!f) throw std::runtime_error("cannot write " + path.string());
 }
 
-int run_exit_status(const sim::Summary& summary) {
-  constexpr std::pair<std::string_view, int> kStatuses[] = {
-      {"ok", 0}, {"degraded", 3}, {"failed", 4}, {"refused", 5}, {"aborted", 6}, {"timeout", 7}, {"fault", 8}};
-  for (const auto& [status, code] : kStatuses)
-    if (summary.status == status) return code;
-  return 1;
-}
-
 namespace fs = std::filesystem;
 
 namespace {
 
 // What a run leaves in its directory (runtime.json: `workcell run`): a directory holding anything
 // else is not replaced.
-constexpr std::string_view kRunFiles[] = {"trace.csv", "summary.json", "report.html", "runtime.json"};
+constexpr std::string_view kRunFiles[] = {"trace.csv", "summary.json", "report.html", "runtime.json", "run.json"};
 
 // The output directory without a trailing separator, so that its name and parent are its own.
 fs::path normal(const fs::path& dir) {
@@ -101,7 +92,8 @@ void check_output_directory(const fs::path& out) {
   fs::remove(probe, ec);
 }
 
-void write_run_outputs(const fs::path& out, const sim::RunResult& run, bool quiet, const std::string& runtime_json) {
+void write_run_outputs(const fs::path& out, const sim::RunResult& run, const RunRecord& record, bool quiet,
+                       const std::string& runtime_json) {
   check_output_directory(out);
   const auto dir = normal(out);
   // Written beside the directory and renamed into place: it holds one run's complete files, or the
@@ -120,6 +112,7 @@ void write_run_outputs(const fs::path& out, const sim::RunResult& run, bool quie
     write_file(fresh / "summary.json", summary.dump(2) + "\n");
     if (run.scenario.output.html_report) write_file(fresh / "report.html", report::run_report_html(run, summary));
     if (!runtime_json.empty()) write_file(fresh / "runtime.json", runtime_json);
+    write_file(fresh / "run.json", run_json(record, run_exit_status(run.summary)));
     replace_directory(fresh, dir);
   } catch (const std::exception& e) {
     fs::remove_all(fresh, ec);

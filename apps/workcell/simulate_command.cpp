@@ -3,8 +3,10 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "options.hpp"
 #include "run_outputs.hpp"
+#include "run_record.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 
@@ -22,12 +24,13 @@ struct SimulateOptions {
 void run_simulate(const SimulateOptions& o) {
   // Everything is checked before anything runs or is written.
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
-  const std::filesystem::path dir = o.out.empty() ? scenario.output.directory : o.out;
+  const std::filesystem::path dir =
+      o.out.empty() ? default_output_directory(scenario.output.directory, o.overrides) : std::filesystem::path(o.out);
   check_output_directory(dir);
   const auto run = sim::simulate(scenario);
-  write_run_outputs(dir, run, o.quiet);
+  write_run_outputs(dir, run, {o.scenario, o.overrides}, o.quiet);
   // Anything but a cycle that met its tolerances is said by the exit status too.
-  if (const int status = run_exit_status(run.summary); status != 0) throw CLI::RuntimeError(status);
+  exit_with(run_exit_status(run.summary));
 }
 
 }  // namespace
@@ -38,7 +41,8 @@ void register_simulate_command(CLI::App& app) {
       app.add_subcommand("simulate", "Simulate one operating cycle of a cell and write trace, summary and report");
   cmd->add_option("scenario", opts->scenario, "Scenario file (TOML)")->required();
   add_overrides_option(cmd, opts->overrides);
-  cmd->add_option("--out", opts->out, "Output directory (default: the scenario's output.directory)");
+  cmd->add_option("--out", opts->out,
+                  "Output directory (default: the scenario's output.directory, +HASH of the overrides with --set)");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
   cmd->callback([opts] { run_simulate(*opts); });
 }

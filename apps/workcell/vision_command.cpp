@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "workcell/vision/analysis.hpp"
+#include "workcell/vision/camera.hpp"
 #include "workcell/vision/image.hpp"
 #include "workcell/vision/parts.hpp"
 #include "workcell/vision/station.hpp"
@@ -30,11 +31,14 @@ vision::PartsLibrary load_parts(const std::string& file) {
   return vision::PartsLibrary::load(file.empty() ? vision::PartsLibrary::default_file() : std::filesystem::path(file));
 }
 
+// theta_deg is the part's angle in the cell frame (from downstream toward the left), as render
+// takes it, for an image laid out as the camera's (docs/vision.md); the rest is in the image frame.
 json sighting_json(const vision::Sighting& s) {
   return {{"identity", s.identity},
           {"confidence", s.confidence},
           {"centroid_mm", pair(s.centroid_mm)},
-          {"theta_deg", s.theta_rad * kDeg},
+          {"theta_deg", vision::image_to_belt_angle(s.theta_rad, s.symmetry_rad) * kDeg},
+          {"image_theta_deg", s.theta_rad * kDeg},
           {"symmetry_deg", s.symmetry_rad * kDeg},
           {"area_mm2", s.area_mm2},
           {"principal_axis_deg", s.principal_axis_rad * kDeg},

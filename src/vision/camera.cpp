@@ -1,14 +1,20 @@
 #include "workcell/vision/camera.hpp"
 
 #include "workcell/vision/blobs.hpp"
+#include "workcell/vision/orientation.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace workcell::vision {
+
+double image_to_belt_angle(double image_rad, double period_rad) {
+  return wrap_angle(-std::numbers::pi / 2 - image_rad, period_rad);
+}
 
 Vec2 CameraConfig::image_to_belt(const Vec2& image_mm, double plane_height_mm) const {
   const double q = 1.0 / magnification(plane_height_mm);

@@ -137,7 +137,7 @@ StationResult CameraStation::observe(const Part& part, const BeltPose& at_trigge
     out.lateral_mm = cam.axis_lateral_mm + q * (belt.y() - cam.axis_lateral_mm);
     out.area_mm2 = sighting.area_mm2 * q * q;
     out.symmetry_rad = sighting.symmetry_rad;
-    out.theta_rad = wrap_angle(-std::numbers::pi / 2 - sighting.theta_rad, sighting.symmetry_rad);
+    out.theta_rad = image_to_belt_angle(sighting.theta_rad, sighting.symmetry_rad);
     out.identity = sighting.identity;
     out.part_index = sighting.part_index;
     out.confidence = sighting.confidence;

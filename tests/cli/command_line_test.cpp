@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <regex>
 #include <string>
 
 #include "support/cli.hpp"
@@ -19,7 +20,9 @@ const std::string kScenario = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.to
 TEST_F(CommandLine, VersionIsPrintedWithoutASubcommand) {
   const auto r = run("--version");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("workcell 0.1.0"));
+  // The commit the binary was built from: 40 hex digits (-dirty with local changes), or unknown.
+  EXPECT_TRUE(std::regex_match(r.out, std::regex("workcell 0\\.1\\.0 \\(commit ([0-9a-f]{40}(-dirty)?|unknown)\\)\n")))
+      << r.out;
 }
 
 TEST_F(CommandLine, OverridesMayComeBeforeTheScenario) {

@@ -47,9 +47,9 @@ TEST_F(DesignCli, JsonHasTheRequiredKeys) {
   EXPECT_TRUE(j["cycle_rate"][0]["parts_per_minute"].is_number());
 }
 
-TEST_F(DesignCli, InfeasibleCellExitsWithStatusThreeAndSaysWhy) {
+TEST_F(DesignCli, InfeasibleCellExitsWithTheRefusedStatusAndSaysWhy) {
   const auto r = run("design " + cell("slow-robot") + " --json");
-  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(r.status, 5);  // no solution (docs/cli.md#exit-status)
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["verdict"], "infeasible");
   EXPECT_TRUE(j["intercept_time_s"].is_null());

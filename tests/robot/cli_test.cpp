@@ -28,9 +28,9 @@ class RobotCli : public test::CliTest {
 TEST_F(RobotCli, ForwardKinematicsAtQzIsTheLShape) {
   const json j = ok("fk --model puma560 --q-deg 0,0,0,0,0,0");
   // Upper arm a2 along x, forearm a3 further then d4 up, the shoulder offset d3 to the right.
-  EXPECT_NEAR(j["position_m"][0].get<double>(), 0.4318 + 0.0203, 1e-12);
-  EXPECT_NEAR(j["position_m"][1].get<double>(), -0.15005, 1e-12);
-  EXPECT_NEAR(j["position_m"][2].get<double>(), 0.4318, 1e-12);
+  EXPECT_NEAR(j["position_mm"][0].get<double>(), 431.8 + 20.3, 1e-9);
+  EXPECT_NEAR(j["position_mm"][1].get<double>(), -150.05, 1e-9);
+  EXPECT_NEAR(j["position_mm"][2].get<double>(), 431.8, 1e-9);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(j["rotation"][r][c].get<double>(), r == c ? 1.0 : 0.0, 1e-12);
   const json rad = ok("fk --model " + std::string(WORKCELL_SOURCE_DIR) +
@@ -38,11 +38,11 @@ TEST_F(RobotCli, ForwardKinematicsAtQzIsTheLShape) {
   const Vec3 qn = Kinematics(load_robot(resolve_robot("puma560")))
                       .forward(*load_robot(resolve_robot("puma560")).pose("qn"))
                       .position;
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(rad["position_m"][i].get<double>(), qn[i], 1e-12);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(rad["position_mm"][i].get<double>(), qn[i] * 1e3, 1e-9);
 }
 
 TEST_F(RobotCli, InverseKinematicsPrintsEveryConfigurationOrTheChosenOnes) {
-  const std::string pose = "--position-m 0.45,-0.15,-0.25 --rpy-deg 180,0,0";
+  const std::string pose = "--position-mm 450,-150,-250 --rpy-deg 180,0,0";
   const json all = ok("ik --model puma560-thesis " + pose);
   ASSERT_EQ(all["solutions"].size(), 8U);
   const Kinematics kin(load_robot(resolve_robot("puma560-thesis")));
@@ -56,7 +56,10 @@ TEST_F(RobotCli, InverseKinematicsPrintsEveryConfigurationOrTheChosenOnes) {
   ASSERT_EQ(one["solutions"].size(), 1U);
   EXPECT_EQ(one["solutions"][0]["config"], "ruf");
   EXPECT_TRUE(one["solutions"][0]["within_limits"].get<bool>());
-  const json far = ok("ik --model puma560 --position-m 2,0,0 --rpy-deg 0,0,0");
+  // No solution is an answer, printed, with its exit status (docs/cli.md#exit-status).
+  const auto unreachable = run_robot("ik --model puma560 --position-mm 2000,0,0 --rpy-deg 0,0,0");
+  EXPECT_EQ(unreachable.status, 5) << unreachable.err;
+  const json far = json::parse(unreachable.out);
   EXPECT_TRUE(far["solutions"].empty());
   EXPECT_NE(far["failure"].get<std::string>().find("out of reach"), std::string::npos);
 }
@@ -64,9 +67,9 @@ TEST_F(RobotCli, InverseKinematicsPrintsEveryConfigurationOrTheChosenOnes) {
 TEST_F(RobotCli, JacobianRowsAreVelocityThenAngularVelocity) {
   const json j = ok("jacobian --model puma560 --q-deg 0,45,180,0,45,0");
   ASSERT_EQ(j["jacobian"].size(), 6U);
-  // Joint 1 turns about +z: v = z x p with p = (0.5963, -0.15005, -0.0144).
-  EXPECT_NEAR(j["jacobian"][0][0].get<double>(), 0.15005, 1e-9);
-  EXPECT_NEAR(j["jacobian"][1][0].get<double>(), 0.5963, 1e-4);
+  // Joint 1 turns about +z: v = z x p with p = (596.3, -150.05, -14.4) mm.
+  EXPECT_NEAR(j["jacobian"][0][0].get<double>(), 150.05, 1e-6);
+  EXPECT_NEAR(j["jacobian"][1][0].get<double>(), 596.3, 0.1);
   EXPECT_NEAR(j["jacobian"][5][0].get<double>(), 1.0, 1e-12);
 }
 
@@ -107,7 +110,7 @@ TEST_F(RobotCli, BadInputIsRefusedWithAClearMessage) {
   r = run_robot("fk --model no-such-robot --q-deg 0,0,0,0,0,0");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("no-such-robot"), std::string::npos) << r.err;
-  r = run_robot("ik --model puma560 --position-m 0.5,0,0 --rpy-deg 0,0,0 --config lr");
+  r = run_robot("ik --model puma560 --position-mm 500,0,0 --rpy-deg 0,0,0 --config lr");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("contradicts"), std::string::npos) << r.err;
   r = run_robot("rne --model puma560-thesis --q-deg 0,0,0,0,0,0 --qd-rad-s 0,0,0,0,0,0 --qdd-rad-s2 0,0,0,0,0,0");
@@ -122,9 +125,9 @@ TEST_F(RobotCli, BadInputIsRefusedWithAClearMessage) {
   r = run_robot("rne --model puma560 --q-deg 0,0,0,0,0,0 --qd-rad-s 1e308,0,0,0,0,0 --qdd-rad-s2 0,0,0,0,0,0");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("--qd-rad-s: 1e+308 is not a number in [-100, 100]"), std::string::npos) << r.err;
-  r = run_robot("ik --model puma560 --position-m 1e300,0,0 --rpy-deg 0,0,0");
+  r = run_robot("ik --model puma560 --position-mm 1e300,0,0 --rpy-deg 0,0,0");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.err.find("--position-m: 1e+300 is not a number in [-100, 100]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--position-mm: 1e+300 is not a number in [-100000, 100000]"), std::string::npos) << r.err;
 
   const auto bad = dir_ / "bad-robot.toml";
   std::string text = test::slurp(std::string(WORKCELL_SOURCE_DIR) + "/robots/puma560.toml");

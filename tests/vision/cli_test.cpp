@@ -41,8 +41,11 @@ TEST_F(VisionCli, RenderThenAnalyseFindsThePartWhereItWasPut) {
     EXPECT_DOUBLE_EQ(part["centroid_mm"][0].get<double>(), seen["centroid_mm"][0].get<double>());
     EXPECT_DOUBLE_EQ(part["centroid_mm"][1].get<double>(), seen["centroid_mm"][1].get<double>());
     EXPECT_DOUBLE_EQ(part["area_mm2"].get<double>(), seen["area_mm2"].get<double>());
-    // Belt θ = 30° is image θ = −90° − 30° ≡ 240°.
-    EXPECT_NEAR(part["theta_deg"].get<double>(), 240, method == "fit" ? 1.0 : 6.0);
+    // Issue 16: the angle rendered comes back in the cell frame, within the method's accuracy; in the
+    // image frame it is −90° − 30° ≡ 240°.
+    const double accuracy = method == "fit" ? 1.0 : 6.0;
+    EXPECT_NEAR(part["theta_deg"].get<double>(), 30, accuracy);
+    EXPECT_NEAR(part["image_theta_deg"].get<double>(), 240, accuracy);
   }
 }
 

@@ -50,6 +50,10 @@ struct CameraConfig {
   void validate() const;
 };
 
+// A direction in the image (from +x toward +y) in the belt frame (from +u toward +v): the image's x is
+// −v and its y is −u, so θ = −π/2 − φ, wrapped into [0, period_rad) of the part's symmetry.
+double image_to_belt_angle(double image_rad, double period_rad);
+
 // Thesis 2.1.1.2: t_it = exposure + transmission per frame; t_if = l_f / v_c − t_it is what is left
 // for processing each frame before the next one arrives.
 struct FrameTiming {
