@@ -67,8 +67,9 @@ void record_invocation(int argc, const char* const* argv) {
   i.args.assign(argv, argv + argc);
   std::error_code ec;
   i.working_directory = fs::current_path(ec).string();
+  // fmt 9 formats a time_point in local time: the std::tm of UTC is formatted instead.
   i.start_time = fmt::format("{:%Y-%m-%dT%H:%M:%SZ}",
-                             std::chrono::time_point_cast<std::chrono::seconds>(std::chrono::system_clock::now()));
+                             fmt::gmtime(std::chrono::system_clock::to_time_t(std::chrono::system_clock::now())));
 }
 
 std::string run_json(const RunRecord& record, ExitStatus status) {

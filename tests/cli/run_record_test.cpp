@@ -3,11 +3,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,8 +42,10 @@ const std::string kScenario = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.to
 
 TEST_F(RunRecord, SimulateRecordsProgramCommandLineScenarioAndOverrides) {
   const auto out = dir_ / "out";
+  // In a time zone far from UTC, so that a local time would show.
   const auto r = run("simulate --quiet --set conveyor.speed_mm_s=150 " + kScenario +
-                     " --set path.delays=ignored --set conveyor.speed_mm_s=120 --out " + out.string());
+                         " --set path.delays=ignored --set conveyor.speed_mm_s=120 --out " + out.string(),
+                     {"TZ=Asia/Tokyo"});
   ASSERT_EQ(r.status, 3) << r.err;  // degraded: the delays ignored
   const auto j = record(out);
   EXPECT_EQ(j["format"], "workcell-run-1");
@@ -57,9 +63,11 @@ TEST_F(RunRecord, SimulateRecordsProgramCommandLineScenarioAndOverrides) {
   EXPECT_EQ(j["scenario"]["sha256"], slurp(dir_ / "sum").substr(0, 64));
   // Each key once, with the value in effect, in the order first given.
   EXPECT_EQ(j["overrides"].dump(), R"({"conveyor.speed_mm_s":"120","path.delays":"ignored"})");
-  EXPECT_TRUE(
-      std::regex_match(j["start_time_utc"].get<std::string>(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
-      << j["start_time_utc"];
+  const auto start = j["start_time_utc"].get<std::string>();
+  EXPECT_TRUE(std::regex_match(start, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)"))) << start;
+  std::tm utc{};
+  std::istringstream(start) >> std::get_time(&utc, "%Y-%m-%dT%H:%M:%SZ");
+  EXPECT_LT(std::abs(std::difftime(std::time(nullptr), timegm(&utc))), 600) << start;
   EXPECT_EQ(j["exit_status"], 3);
   // Provenance stays out of the summary, so that the golden results do not change.
   EXPECT_THAT(slurp(out / "summary.json"), Not(HasSubstr("command_line")));
