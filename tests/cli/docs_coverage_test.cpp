@@ -13,13 +13,14 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 namespace fs = std::filesystem;
 using workcell::test::slurp;
 
 namespace {
 
-const fs::path kSource = WORKCELL_SOURCE_DIR;
+const fs::path kSource = workcell::test::source_dir();
 
 // Every dotted key of a table; an array of tables adds its elements' keys under its own.
 void dotted_keys(const toml::table& table, const std::string& prefix, std::set<std::string>& out) {

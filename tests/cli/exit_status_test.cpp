@@ -9,6 +9,7 @@
 #include <string>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 namespace {
 
@@ -18,7 +19,7 @@ class ExitStatus : public workcell::test::CliTest {
   static int documented(const std::string& name) {
     static const auto table = [] {
       std::map<std::string, int> codes;
-      std::istringstream doc(workcell::test::slurp(WORKCELL_SOURCE_DIR "/docs/cli.md"));
+      std::istringstream doc(workcell::test::slurp(workcell::test::source_dir() + "/docs/cli.md"));
       const std::regex row(R"(\| (\d+) \| ([a-z ]+) \|.*)");
       std::smatch m;
       for (std::string line; std::getline(doc, line);)
@@ -31,8 +32,8 @@ class ExitStatus : public workcell::test::CliTest {
   }
 };
 
-const std::string kScenario = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.toml";
-const std::string kCell = WORKCELL_SOURCE_DIR "/cells/thesis-cell.toml";
+const std::string kScenario = workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml";
+const std::string kCell = workcell::test::source_dir() + "/cells/thesis-cell.toml";
 const std::string kQ = " --q-deg 0,0,0,0,0,0";
 
 TEST_F(ExitStatus, BadInputToEveryCommandHasTheDocumentedCode) {
@@ -79,9 +80,9 @@ TEST_F(ExitStatus, BadInputToEveryCommandHasTheDocumentedCode) {
 TEST_F(ExitStatus, AnswersAndRunsHaveTheirDocumentedCodes) {
   EXPECT_EQ(run("--help").status, documented("ok"));
   EXPECT_EQ(run("simulate --help").status, documented("ok"));
-  EXPECT_EQ(run("design " + std::string(WORKCELL_SOURCE_DIR) + "/cells/slow-robot.toml").status, documented("refused"));
+  EXPECT_EQ(run("design " + workcell::test::source_dir() + "/cells/slow-robot.toml").status, documented("refused"));
   EXPECT_EQ(run("robot ik --model puma560 --position-mm 2000,0,0 --rpy-deg 0,0,0").status, documented("refused"));
-  EXPECT_EQ(run("simulate " + std::string(WORKCELL_SOURCE_DIR) + "/scenarios/slow-robot-refused.toml --quiet --out " +
+  EXPECT_EQ(run("simulate " + workcell::test::source_dir() + "/scenarios/slow-robot-refused.toml --quiet --out " +
                 dir_.string() + "/refused")
                 .status,
             documented("refused"));

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/paths.hpp"
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -29,7 +30,7 @@ class RunRecord : public workcell::test::CliTest {
   static nlohmann::json record(const fs::path& dir) { return nlohmann::json::parse(slurp(dir / "run.json")); }
   // The shipped scenario with its output directory inside this test's folder.
   fs::path scenario_writing_to(const std::string& directory) const {
-    std::string text = slurp(WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.toml");
+    std::string text = slurp(workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml");
     const std::string shipped = "directory = \"out/thesis-cell-100\"";
     text.replace(text.find(shipped), shipped.size(), "directory = \"" + (dir_ / directory).string() + "\"");
     const auto file = dir_ / "cell.toml";
@@ -38,7 +39,7 @@ class RunRecord : public workcell::test::CliTest {
   }
 };
 
-const std::string kScenario = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.toml";
+const std::string kScenario = workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml";
 
 TEST_F(RunRecord, SimulateRecordsProgramCommandLineScenarioAndOverrides) {
   const auto out = dir_ / "out";
@@ -54,7 +55,7 @@ TEST_F(RunRecord, SimulateRecordsProgramCommandLineScenarioAndOverrides) {
                          j["program"]["commit"].get<std::string>() + ")\n");
   const std::vector<std::string> args = j["command_line"];
   ASSERT_EQ(args.size(), 12u);
-  EXPECT_EQ(args[0], WORKCELL_CLI);
+  EXPECT_EQ(args[0], workcell::test::workcell_cli());
   EXPECT_EQ(args[5], kScenario);
   EXPECT_EQ(j["working_directory"], fs::current_path().string());
   EXPECT_EQ(j["scenario"]["path"], kScenario);
@@ -93,13 +94,13 @@ TEST_F(RunRecord, OverridesGetTheirOwnDefaultDirectory) {
 }
 
 TEST_F(RunRecord, DesignAndExperimentRecordTheirRunsToo) {
-  const auto cell = std::string(WORKCELL_SOURCE_DIR) + "/cells/thesis-cell.toml";
+  const auto cell = workcell::test::source_dir() + "/cells/thesis-cell.toml";
   ASSERT_EQ(run("design " + cell + " --sweep --out " + (dir_ / "design").string()).status, 0);
   const auto design = record(dir_ / "design");
   EXPECT_EQ(design["scenario"]["path"], cell);
   EXPECT_EQ(design["scenario"]["sha256"].get<std::string>().size(), 64u);
   EXPECT_EQ(design["exit_status"], 0);
-  ASSERT_EQ(run("design " + std::string(WORKCELL_SOURCE_DIR) + "/cells/slow-robot.toml --sweep --out " +
+  ASSERT_EQ(run("design " + workcell::test::source_dir() + "/cells/slow-robot.toml --sweep --out " +
                 (dir_ / "infeasible").string())
                 .status,
             5);
