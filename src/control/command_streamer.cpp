@@ -13,14 +13,19 @@ Vec3 CommandStreamer::commanded() const {
                       port_.quantum();
 }
 
-CommandStreamer::Result CommandStreamer::send(const Vec3& increment) {
+double CommandStreamer::commanded_rotation() const {
+  return static_cast<double>(sent_rotation_) * port_.rotation_quantum();
+}
+
+CommandStreamer::Result CommandStreamer::send(const Vec3& increment, double rotation) {
   Result out;
-  if (!all_finite(increment)) {
+  if (!all_finite(increment) || !std::isfinite(rotation)) {
     out.problem = Reason{Reason::Code::command_not_finite};
-    port_.alter({0, 0, 0});
+    port_.alter({});
     return out;
   }
   desired_ += increment;
+  desired_rotation_ += rotation;
   const double q = port_.quantum();
   Vec3 delta;
   for (int i = 0; i < 3; ++i) delta[i] = static_cast<double>(std::llround((desired_[i] - start_[i]) / q) - sent_[i]);
@@ -29,23 +34,32 @@ CommandStreamer::Result CommandStreamer::send(const Vec3& increment) {
     // Keep the direction; truncate toward zero so the clipped step stays within the limit.
     delta = (delta * (limit_counts / delta.norm())).unaryExpr([](double c) { return std::trunc(c); });
     out.clipped = true;
-    ++clipped_samples_;
   }
+  const double qr = port_.rotation_quantum();
+  double turn = static_cast<double>(std::llround(desired_rotation_ / qr) - sent_rotation_);
+  const double turn_limit = std::floor(port_.max_rotation_increment() / qr);
+  if (std::abs(turn) > turn_limit) {
+    turn = std::copysign(turn_limit, turn);
+    out.clipped = true;
+  }
+  if (out.clipped) ++clipped_samples_;
   constexpr double max_count = std::numeric_limits<std::int32_t>::max();
-  if (delta.cwiseAbs().maxCoeff() > max_count) {
+  if (delta.cwiseAbs().maxCoeff() > max_count || std::abs(turn) > max_count) {
     out.problem = Reason{Reason::Code::command_overflow};
-    port_.alter({0, 0, 0});
+    port_.alter({});
     return out;
   }
-  const plant::AlterCounts counts{static_cast<std::int32_t>(delta[0]), static_cast<std::int32_t>(delta[1]),
-                                  static_cast<std::int32_t>(delta[2])};
+  const plant::AlterCounts counts{
+      {static_cast<std::int32_t>(delta[0]), static_cast<std::int32_t>(delta[1]), static_cast<std::int32_t>(delta[2])},
+      static_cast<std::int32_t>(turn)};
   const auto reply = port_.alter(counts);
   if (!reply.accepted()) {
     out.problem = Reason{Reason::Code::robot_refused_increment};
     out.problem->alter = reply;
     return out;
   }
-  for (int i = 0; i < 3; ++i) sent_[i] += counts[i];
+  for (std::size_t i = 0; i < 3; ++i) sent_[i] += counts.position[i];
+  sent_rotation_ += counts.rotation;
   out.sent = true;
   return out;
 }

@@ -59,6 +59,7 @@ std::vector<config::Issue> ControllerConfig::validate() const {
   c.positive(cycle.return_move.acceleration, "robot.return_acceleration_mm_s2", mm);
   c.require(cycle.speed_window >= 1 && cycle.speed_window <= CycleConfig::kMaxSpeedWindow,
             "controller.speed_window_samples", fmt::format("must be 1 to {}", CycleConfig::kMaxSpeedWindow));
+  if (cycle.orient_effector) c.positive(cycle.rotation_speed, "path.rotation_speed_deg_s", units::deg);
   c.positive(vision.frame_length, "camera.frame_length_mm", mm);
   c.non_negative(vision.transfer_overhead, "camera.transfer_overhead_ms", ms);
   if (feedback) {

@@ -1,5 +1,9 @@
 #include "workcell/control/cycle_task.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 namespace workcell::control {
 
 const char* to_string(CyclePhase phase) {
@@ -34,6 +38,19 @@ CycleTask::CycleTask(const CycleConfig& config, std::unique_ptr<planning::PathMo
 
 Vec3 CycleTask::rest_position() const {
   return config_.scheme == ControlScheme::wait_at_limit ? config_.waiting_position : config_.home;
+}
+
+double CycleTask::turn(const std::optional<TargetOffset>& offset) const {
+  if (!config_.orient_effector) return 0.0;
+  const bool tracking = phase_ == CyclePhase::wait || phase_ == CyclePhase::intercept ||
+                        phase_ == CyclePhase::transition || phase_ == CyclePhase::synchronise;
+  double goal = 0.0;  // the home rotation
+  // The shorter way round: θ within (−π, π] of the home rotation.
+  if (tracking && observation_)
+    goal = std::remainder(observation_->theta + (offset ? offset->rotation : 0.0), 2 * std::numbers::pi);
+  // Within the port's limit as well as the controller's own speed, so the streamer never clips it.
+  const double step = std::min(config_.rotation_speed * timing_.sample_period, robot_.max_rotation_increment());
+  return std::clamp(goal - streamer_.desired_rotation(), -step, step);
 }
 
 double CycleTask::measure_belt_speed(std::int64_t counts, double now) {
@@ -141,11 +158,13 @@ void CycleTask::step(const Release& release) {
   }
 
   std::optional<Vec3> part;
+  std::optional<TargetOffset> offset;
+  if (target_offset_)
+    if (const auto o = target_offset_->latest()) offset = o->value;
   if (observation_) {
     part = observation_->position +
            Vec3(static_cast<double>(counts - observation_->belt_counts) * belt_.resolution(), 0.0, 0.0);
-    if (target_offset_)
-      if (const auto o = target_offset_->latest()) *part += o->value.offset;
+    if (offset) *part += offset->offset;
   }
 
   // A belt running backwards takes the part away from every path planned: give up (before moving,
@@ -185,11 +204,11 @@ void CycleTask::step(const Release& release) {
     default: break;
   }
 
-  const auto result = streamer_.send(increment);
+  const auto result = streamer_.send(increment, turn(offset));
   if (result.problem && !events_.fault) events_.fault = *result.problem;
   if (robot_.faulted() && !events_.fault) events_.fault = Reason{Reason::Code::robot_fault};
   events_.clipped_samples = streamer_.clipped_samples();
-  status_.publish(CycleStatus{phase_, streamer_.desired(), part, belt_speed}, now);
+  status_.publish(CycleStatus{phase_, streamer_.desired(), part, belt_speed, streamer_.desired_rotation()}, now);
 }
 
 }  // namespace workcell::control

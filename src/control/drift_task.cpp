@@ -66,7 +66,7 @@ void DriftTask::step(const Release& release) {
       break;
     case Stage::settling: {
       if (now - *settled_since_ + 1e-12 < config_.settle_time) break;
-      const plant::WristFrame frame = camera_.take_frame(theta);
+      const plant::WristFrame frame = camera_.take_frame();
       events_.frame_time = now;
       events_.strobe_not_ready = !frame.taken;
       stage_ = Stage::done;
@@ -80,7 +80,10 @@ void DriftTask::step(const Release& release) {
       const vision::PlanePose aim = estimator->aiming_effector(primary);
       const vision::PlanePose move = vision::compensation(aim, primary, estimate);
       events_.effector_rotation = aim.theta_rad + move.theta_rad;
-      if (config_.apply) goal_ = in_metres(aim.position_mm + move.position_mm - primary.position_mm);
+      if (config_.apply) {
+        goal_ = in_metres(aim.position_mm + move.position_mm - primary.position_mm);
+        rotation_ = move.theta_rad;  // Δθ: the path task turns the effector to θ + Δθ at its own speed
+      }
       break;
     }
     case Stage::done: break;
@@ -90,7 +93,7 @@ void DriftTask::step(const Release& release) {
   last_step_ = now;
   const Vec3 to_goal = goal_ - offset_;
   offset_ = to_goal.norm() <= step ? goal_ : Vec3(offset_ + to_goal.normalized() * step);
-  output_.publish({offset_}, now);
+  output_.publish({offset_, rotation_}, now);
 }
 
 }  // namespace workcell::control

@@ -110,6 +110,7 @@ workcell_dds_CycleStatusMsg to_message(const control::Stamped<control::CycleStat
   m.sequence_number = s.sequence;
   m.phase = static_cast<std::int32_t>(s.value.phase);
   m.command = to_message(s.value.command);
+  m.command_rotation = s.value.command_rotation;
   m.has_part = s.value.part.has_value();
   if (s.value.part) m.part = to_message(*s.value.part);
   m.belt_speed = s.value.belt_speed;
@@ -123,6 +124,7 @@ bool from_message(const workcell_dds_CycleStatusMsg& m, control::Stamped<control
   out.sequence = m.sequence_number;
   out.value.phase = static_cast<control::CyclePhase>(m.phase);
   out.value.command = from_message(m.command);
+  out.value.command_rotation = m.command_rotation;
   out.value.part.reset();
   if (m.has_part) out.value.part = from_message(m.part);
   out.value.belt_speed = m.belt_speed;

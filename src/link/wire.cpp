@@ -159,7 +159,8 @@ void fields(Io& io, M& m) {
 }
 template <class Io, Is<RobotConfig> M>
 void fields(Io& io, M& m) {
-  io(m.quantum), io(m.sample_period), io(m.max_increment), io(m.preset_angles), io(m.command_timeout_periods);
+  io(m.quantum), io(m.sample_period), io(m.max_increment), io(m.rotation_quantum), io(m.max_rotation_increment),
+      io(m.preset_angles), io(m.command_timeout_periods);
 }
 template <class Io, Is<RobotState> M>
 void fields(Io& io, M& m) {
@@ -171,7 +172,7 @@ template <class Io, Is<RobotCommand> M>
 void fields(Io& io, M& m) {
   io(m.state_sequence);
   io.flags(m.hold, m.stop, m.send_config);
-  io(m.counts);
+  io(m.counts.position), io(m.counts.rotation);
 }
 template <class Io, Is<SensorState> M>
 void fields(Io& io, M& m) {
@@ -192,7 +193,8 @@ void fields(Io& io, M& m) {
 static_assert(kMaxPayloadBytes == 4 + 2 + 8 + 8 + kFrameBytes, "CameraFrame's payload is the largest");
 template <class Io, Is<CellTruth> M>
 void fields(Io& io, M& m) {
-  io(m.sample_time_ns), io(m.belt_position), io(m.belt_speed), io(m.part_target), io(m.effector);
+  io(m.sample_time_ns), io(m.belt_position), io(m.belt_speed), io(m.part_target), io(m.effector), io(m.part_theta),
+      io(m.effector_rotation);
 }
 template <class Io, Is<CameraFrame> M>
 void fields(Io& io, M& m) {
@@ -277,8 +279,11 @@ DecodeStatus validate(const Bye& m) {
 }
 
 DecodeStatus validate(const RobotConfig& m) {
-  if (!finite(m.quantum, m.sample_period, m.max_increment) || !finite(m.preset_angles)) return DecodeStatus::non_finite;
-  if (m.quantum <= 0 || m.sample_period <= 0 || m.max_increment <= 0 || m.command_timeout_periods == 0)
+  if (!finite(m.quantum, m.sample_period, m.max_increment, m.rotation_quantum, m.max_rotation_increment) ||
+      !finite(m.preset_angles))
+    return DecodeStatus::non_finite;
+  if (m.quantum <= 0 || m.sample_period <= 0 || m.max_increment <= 0 || m.rotation_quantum <= 0 ||
+      m.max_rotation_increment <= 0 || m.command_timeout_periods == 0)
     return DecodeStatus::out_of_range;
   return DecodeStatus::ok;
 }
@@ -297,7 +302,7 @@ DecodeStatus validate(const RobotState& m) {
 }
 
 DecodeStatus validate(const RobotCommand& m) {
-  const bool moves = std::any_of(m.counts.begin(), m.counts.end(), [](std::int32_t c) { return c != 0; });
+  const bool moves = m.counts != plant::AlterCounts{};
   if (m.state_sequence == 0 || ((m.hold || m.stop) && moves)) return DecodeStatus::out_of_range;
   return DecodeStatus::ok;
 }
@@ -323,7 +328,8 @@ DecodeStatus validate(const PartAnalysis& m) {
 }
 
 DecodeStatus validate(const CellTruth& m) {
-  return finite(m.belt_position, m.belt_speed) && finite(m.part_target) && finite(m.effector)
+  return finite(m.belt_position, m.belt_speed, m.part_theta, m.effector_rotation) && finite(m.part_target) &&
+                 finite(m.effector)
              ? DecodeStatus::ok
              : DecodeStatus::non_finite;
 }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "workcell/geometry/units.hpp"
+
 namespace workcell::plant {
 
 std::string describe(const AlterReply& reply) {
@@ -13,6 +15,9 @@ std::string describe(const AlterReply& reply) {
     case AlterReply::Refusal::over_speed_limit:
       return fmt::format("increment of {:.3f} mm exceeds the limit of {:.3f} mm per sample", reply.increment / 1e-3,
                          reply.limit / 1e-3);
+    case AlterReply::Refusal::over_rotation_limit:
+      return fmt::format("rotation of {:.3f} deg exceeds the limit of {:.3f} deg per sample",
+                         units::to_deg(reply.increment), units::to_deg(reply.limit));
   }
   return "unknown";
 }

@@ -22,6 +22,12 @@ namespace {
 // Tool z along -z of the base (pointing down), tool x along the base x (the conveyor).
 Mat3 pointing_down() { return (Mat3() << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished(); }
 
+// The base z rotation of `now` from `start`: the yaw of now·startᵀ.
+double yaw_from(const Mat3& start, const Mat3& now) {
+  const Mat3 r = now * start.transpose();
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
 std::string mm(const Vec3& p) {
   return fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", units::to_mm(p.x()), units::to_mm(p.y()), units::to_mm(p.z()));
 }
@@ -77,6 +83,7 @@ std::optional<std::string> PumaArm::reset(const Vec3& tool_position) {
   if (solution->singularity.any())
     return fmt::format("start position {}: {}", mm(tool_position), solution->singularity.describe());
   q_ = target_ = solution->q;
+  reset_orientation_ = arm_.forward(q_).rotation;
   tau_.setZero();
   counter_start_ = controller_.model().dh_angles(q_);
   if (counters_) counters_->preset(counter_start_);
@@ -86,6 +93,14 @@ std::optional<std::string> PumaArm::reset(const Vec3& tool_position) {
 
 Vec3 PumaArm::tool_position() const { return arm_.forward(q_).position; }
 
+double PumaArm::tool_rotation() const { return yaw_from(reset_orientation_, arm_.forward(q_).rotation); }
+
+Mat3 PumaArm::orientation(double rotation) const {
+  // Unturned, exactly the reset's orientation: a run that never turns the tool is bit for bit the same.
+  if (rotation == 0.0) return tool_rotation_;
+  return Eigen::AngleAxisd(rotation, Vec3::UnitZ()).toRotationMatrix() * tool_rotation_;
+}
+
 ConfigurationFilter PumaArm::posture() const {
   ConfigurationFilter f;
   f.right = options_.configuration.right;
@@ -94,14 +109,16 @@ ConfigurationFilter PumaArm::posture() const {
   return f;
 }
 
-std::optional<Joints> PumaArm::target_for(const Vec3& setpoint, double dt) {
+std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {
   if (fault_) return std::nullopt;
-  if (!all_finite(setpoint) || !(dt > 0) || !std::isfinite(dt)) {
-    stop(fmt::format("setpoint {} for {} s: not a finite position and a step > 0", mm(setpoint), dt));
+  const Vec3& setpoint = pose.position;
+  if (!all_finite(setpoint) || !std::isfinite(pose.rotation) || !(dt > 0) || !std::isfinite(dt)) {
+    stop(fmt::format("setpoint {} turned {} rad for {} s: not a finite pose and a step > 0", mm(setpoint),
+                     pose.rotation, dt));
     return std::nullopt;
   }
   // The posture chosen at reset is kept: changing it would swing the arm through a singularity.
-  const Pose target{tool_rotation_, setpoint};
+  const Pose target{orientation(pose.rotation), setpoint};
   const auto solution = controller_.nearest(target, target_, posture(), options_.singularity);
   if (!solution) {
     const IkSolutions all = controller_.inverse(target, options_.singularity);
@@ -172,7 +189,7 @@ void KinematicArm::on_reset() {
   if (dynamics_) tau_ = dynamics_->gravity(q_);
 }
 
-void KinematicArm::step(const Vec3& setpoint, double dt) {
+void KinematicArm::step(const ToolPose& setpoint, double dt) {
   const std::optional<Joints> target = target_for(setpoint, dt);
   // Holding (after a fault) is motion at rest.
   const Joints q_next = target ? *target : q_;
@@ -214,7 +231,7 @@ void DynamicArm::on_reset() {
   tau_ = feedforward_.gravity(q_);
 }
 
-void DynamicArm::step(const Vec3& setpoint, double dt) {
+void DynamicArm::step(const ToolPose& setpoint, double dt) {
   const Joints from = target_;
   if (const auto target = target_for(setpoint, dt)) target_ = *target;
   const int ticks = std::max(1, static_cast<int>(std::lround(dt / servo_.period)));

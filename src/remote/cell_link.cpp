@@ -1,5 +1,6 @@
 #include "workcell/remote/cell_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace workcell::remote {
@@ -18,14 +19,22 @@ double CellLink::seconds(std::uint64_t time_ns) const {
   return static_cast<double>(static_cast<std::int64_t>(time_ns - epoch_ns_)) * 1e-9;
 }
 
+namespace {
+
+double norm(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+}  // namespace
+
 plant::AlterReply CellLink::alter(const plant::AlterCounts& counts) {
+  const auto& c = counts.position;
   const double increment =
-      std::sqrt(static_cast<double>(counts[0]) * counts[0] + static_cast<double>(counts[1]) * counts[1] +
-                static_cast<double>(counts[2]) * counts[2]) *
-      config_.quantum;
+      norm({static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])}) * config_.quantum;
+  const double rotation = std::abs(static_cast<double>(counts.rotation)) * config_.rotation_quantum;
   // The robot would refuse it: refuse it here, before it leaves.
   if (increment > config_.max_increment * (1 + 1e-12))
     return {plant::AlterReply::Refusal::over_speed_limit, increment, config_.max_increment};
+  if (rotation > config_.max_rotation_increment * (1 + 1e-12))
+    return {plant::AlterReply::Refusal::over_rotation_limit, rotation, config_.max_rotation_increment};
   pending_ = counts;
   return {};
 }
@@ -34,25 +43,32 @@ void CellLink::update(const link::RobotState& state) {
   using link::CommandResult;
   if (robot_ &&
       (state.command_result == CommandResult::missed || state.command_result == CommandResult::over_speed_limit)) {
-    for (std::size_t i = 0; i < 3; ++i) carry_[i] += last_sent_[i];
-    if (last_sent_ != plant::AlterCounts{0, 0, 0}) ++resent_;
+    for (std::size_t i = 0; i < 3; ++i) carry_[i] += last_sent_.position[i];
+    carry_rotation_ += last_sent_.rotation;
+    if (last_sent_ != plant::AlterCounts{}) ++resent_;
   }
   robot_ = state;
 }
 
 plant::AlterCounts CellLink::take_command() {
   std::array<double, 3> total{};
-  for (std::size_t i = 0; i < 3; ++i) total[i] = static_cast<double>(carry_[i] + pending_[i]);
-  const double norm = std::sqrt(total[0] * total[0] + total[1] * total[1] + total[2] * total[2]);
+  for (std::size_t i = 0; i < 3; ++i) total[i] = static_cast<double>(carry_[i] + pending_.position[i]);
+  const double length = norm(total);
   const double limit = std::floor(config_.max_increment / config_.quantum);
   // Keep the direction; truncate toward zero so the command stays within the robot's limit.
-  const double scale = norm > limit ? limit / norm : 1.0;
+  const double scale = length > limit ? limit / length : 1.0;
   plant::AlterCounts out{};
   for (std::size_t i = 0; i < 3; ++i) {
-    out[i] = static_cast<std::int32_t>(std::trunc(total[i] * scale));
-    carry_[i] = static_cast<std::int64_t>(total[i]) - out[i];
+    out.position[i] = static_cast<std::int32_t>(std::trunc(total[i] * scale));
+    carry_[i] = static_cast<std::int64_t>(total[i]) - out.position[i];
   }
-  pending_ = {0, 0, 0};
+  // The rotation has its own limit; what is over it goes with the next commands.
+  const std::int64_t turn = carry_rotation_ + pending_.rotation;
+  const auto turn_limit =
+      static_cast<std::int64_t>(std::floor(config_.max_rotation_increment / config_.rotation_quantum));
+  out.rotation = static_cast<std::int32_t>(std::clamp(turn, -turn_limit, turn_limit));
+  carry_rotation_ = turn - out.rotation;
+  pending_ = {};
   last_sent_ = out;
   return out;
 }
@@ -77,8 +93,12 @@ plant::FrameAnalysis CellLink::take_first_frame() {
 std::optional<sim::PlantTruth> CellLink::truth() const {
   if (!truth_) return std::nullopt;
   const auto& t = *truth_;
-  return sim::PlantTruth{t.belt_position, t.belt_speed, Vec3(t.part_target[0], t.part_target[1], t.part_target[2]),
-                         Vec3(t.effector[0], t.effector[1], t.effector[2])};
+  return sim::PlantTruth{t.belt_position,
+                         t.belt_speed,
+                         Vec3(t.part_target[0], t.part_target[1], t.part_target[2]),
+                         Vec3(t.effector[0], t.effector[1], t.effector[2]),
+                         t.part_theta,
+                         t.effector_rotation};
 }
 
 }  // namespace workcell::remote

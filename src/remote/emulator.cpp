@@ -43,6 +43,8 @@ class EmulatedCell final : public control::Task {
     c.quantum = m.quantum;
     c.sample_period = m.sample_period;
     c.max_increment = m.max_speed * m.sample_period;
+    c.rotation_quantum = m.rotation_quantum;
+    c.max_rotation_increment = m.max_rotation_speed * m.sample_period;
     if (const auto* board = plant_.encoders()) c.preset_angles = board->preset_angles();
     c.command_timeout_periods = options_.command_timeout_periods;
     return c;
@@ -135,7 +137,9 @@ class EmulatedCell final : public control::Task {
                                   truth.belt_position,
                                   truth.belt_speed,
                                   {truth.part_target.x(), truth.part_target.y(), truth.part_target.z()},
-                                  {truth.effector.x(), truth.effector.y(), truth.effector.z()}});
+                                  {truth.effector.x(), truth.effector.y(), truth.effector.z()},
+                                  truth.part_theta,
+                                  truth.effector_rotation});
     link::SensorState sensor;
     sensor.sample_time_ns = stamp_ns(t);
     sensor.belt_counts = plant_.belt().counts();

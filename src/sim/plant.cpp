@@ -59,7 +59,8 @@ control::ControllerPorts Plant::ports() {
 PlantTruth Plant::truth() const {
   Vec3 part = part_.target(conveyor_.position());
   if (drift_) part += drift_now_.translation;
-  return {conveyor_.position(), conveyor_.speed(), part, arm_->tool_position()};
+  return {conveyor_.position(),  conveyor_.speed(), part,
+          arm_->tool_position(), view_.part_theta,  arm_->tool_rotation()};
 }
 
 PlantDetails Plant::details() const { return {camera_.refusal_detail(), arm_->fault().value_or("")}; }

@@ -99,13 +99,13 @@ SimulatedWristCamera::SimulatedWristCamera(const vision::WristCameraConfig& conf
                                            const CameraView& view, const plant::Arm& arm, std::uint64_t seed)
     : camera_(config), part_(part), view_(view), arm_(arm), seed_(seed) {}
 
-plant::WristFrame SimulatedWristCamera::take_frame(double effector_theta) {
+plant::WristFrame SimulatedWristCamera::take_frame() {
   plant::WristFrame frame;
   if (last_flash_ && view_.time - *last_flash_ < camera_.config().recharge_s) return frame;
   last_flash_ = view_.time;
   const Vec3 tool = arm_.tool_position();
   frame.taken = true;
-  frame.effector = {{tool.x() * 1e3, tool.y() * 1e3}, effector_theta};
+  frame.effector = {{tool.x() * 1e3, tool.y() * 1e3}, arm_.tool_rotation()};
   const vision::PlanePose part{{view_.part_target.x() * 1e3, view_.part_target.y() * 1e3}, view_.part_theta};
   camera_.take(part_, part, frame.effector, seed_++);
   frame.boundary = camera_.boundary_points(frame.effector);

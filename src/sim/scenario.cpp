@@ -196,6 +196,9 @@ void read_timing(config::Table& root, Scenario& s) {
         t->number_or("preparatory_delay_ms", c.preparatory_delay / ms, Range::between(0, 10000), "ms") * ms;
     m.quantum = t->number_or("alter_quantum_mm", 0.01, Range::between(1e-9, 10).with_lo_open(), "mm") * mm;
     m.max_speed = t->number_or("max_speed_mm_s", 1000, Range::between(1, 10000), "mm/s") * mm;
+    m.rotation_quantum =
+        t->number_or("alter_rotation_quantum_deg", 0.001, Range::between(1e-9, 10).with_lo_open(), "deg") * deg;
+    m.max_rotation_speed = t->number_or("max_rotation_speed_deg_s", 180, Range::between(1, 10000), "deg/s") * deg;
     m.scale_error = t->number_or("scale_error_pct", 0.0, Range::between(-10, 10), "%") / 100.0;
     s.simulation.fine_step = t->number_or("fine_step_ms", 1.0, Range::between(0.01, 28.8), "ms") * ms;
   } else {
@@ -222,6 +225,9 @@ void read_path(config::Table p, Scenario& s) {
                           : planning::EllipseSolver::exact;
     settings.segments = static_cast<int>(p.integer_or("segments", 3, 1, 32));
   }
+  auto& cycle = s.controller.cycle;
+  cycle.orient_effector = p.boolean_or("orient_effector", false);
+  cycle.rotation_speed = p.number_or("rotation_speed_deg_s", 90, Range::between(1, 10000), "deg/s") * deg;
 }
 
 void read_envelope(config::Table e, Scenario& s) {
@@ -484,6 +490,16 @@ std::vector<config::Issue> physical_issues(const Scenario& s) {
   over(s.controller.path.settings.robot_speed, "path.robot_speed_mm_s");
   over(s.controller.cycle.return_move.speed, "robot.return_speed_mm_s");
   over(fastest, "the belt's fastest speed");
+  const auto& cycle = s.controller.cycle;
+  if (cycle.orient_effector && cycle.rotation_speed > m.max_rotation_speed)
+    fail("motion_controller.max_rotation_speed_deg_s",
+         fmt::format("must be at least path.rotation_speed_deg_s ({:g} deg/s): the robot's port would refuse the "
+                     "effector's turn, got {:g}",
+                     cycle.rotation_speed / deg, m.max_rotation_speed / deg));
+  // The drift estimate aims the camera with the effector turned to the part (I.5).
+  if (p.wrist_camera && !cycle.orient_effector)
+    fail("path.orient_effector",
+         "must be true with a wrist camera: the camera turns with the effector, which must turn to the part (I.5)");
   return issues;
 }
 
@@ -528,6 +544,10 @@ std::vector<config::Issue> validate(const Scenario& s) {
                      m.sample_period / ms));
   if (!(m.quantum > 0.0) || !std::isfinite(m.quantum)) fail("motion_controller.alter_quantum_mm", "must be > 0");
   if (!(m.max_speed > 0.0) || !std::isfinite(m.max_speed)) fail("motion_controller.max_speed_mm_s", "must be > 0");
+  if (!(m.rotation_quantum > 0.0) || !std::isfinite(m.rotation_quantum))
+    fail("motion_controller.alter_rotation_quantum_deg", "must be > 0");
+  if (!(m.max_rotation_speed > 0.0) || !std::isfinite(m.max_rotation_speed))
+    fail("motion_controller.max_rotation_speed_deg_s", "must be > 0");
   if (p.arm.has_joints() && (!p.arm.model || !p.arm.controller_model))
     fail("robot.model", "a PUMA arm needs its robot model and its controller_model");
   if (p.vision_source == VisionSource::camera && (!p.parts || !p.station))

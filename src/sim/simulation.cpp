@@ -101,6 +101,8 @@ Recorder::Recorder(const Scenario& s, const control::Controller& controller, std
   trace.columns = {"belt_position_mm", "conveyor_speed_mm_s", "measured_speed_mm_s", "workpiece_x_mm", "workpiece_y_mm",
                    "workpiece_z_mm",   "command_x_mm",        "command_y_mm",        "command_z_mm",   "effector_x_mm",
                    "effector_y_mm",    "effector_z_mm",       "sync_error_x_mm"};
+  if (s.controller.cycle.orient_effector)
+    trace.columns.insert(trace.columns.end(), {"workpiece_theta_deg", "command_rotation_deg", "effector_rotation_deg"});
   if (controller.feedback_results())
     trace.columns.insert(trace.columns.end(), {"measured_x_mm", "feedback_error_mm", "feedback_output_mm"});
   for (auto& c : arm_columns) trace.columns.push_back(std::move(c));
@@ -188,6 +190,11 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
                 effector.y() * 1e3,
                 effector.z() * 1e3,
                 (effector.x() - target.x()) * 1e3};
+  if (scenario_.controller.cycle.orient_effector) {
+    row.values.push_back(units::to_deg(truth.part_theta));
+    row.values.push_back(units::to_deg(status.command_rotation));
+    row.values.push_back(units::to_deg(truth.effector_rotation));
+  }
   if (const auto* feedback = controller_.feedback_results()) {
     const auto f = feedback->latest();
     row.values.push_back(f ? f->value.actual.x() * 1e3 : 0.0);

@@ -80,7 +80,7 @@ struct Rig {
 
 bool all_zero(const std::vector<plant::AlterCounts>& sent) {
   for (const auto& c : sent)
-    if (c != plant::AlterCounts{0, 0, 0}) return false;
+    if (c != plant::AlterCounts{}) return false;
   return true;
 }
 
@@ -173,6 +173,52 @@ TEST(CycleTask, WholeCycle) {
   EXPECT_GT(ev.interception_command->x(), rig.cycle_config.envelope.upstream_limit);
   EXPECT_LT(ev.interception_command->x(), rig.cycle_config.envelope.downstream_limit);
   EXPECT_EQ(ev.clipped_samples, 0);
+  // Not asked to orient the effector: it never turns.
+  for (const auto& c : rig.port.sent) EXPECT_EQ(c.rotation, 0);
+}
+
+TEST(CycleTask, TurnsTheEffectorToThePartWhileTrackingItAndBackOnReturn) {
+  auto config = Rig::config();
+  config.orient_effector = true;
+  config.rotation_speed = 1.5;  // rad/s: 43.2 mrad a sample, under the port's 50
+  Rig rig(config);
+  control::Channel<control::TargetOffset> offset;
+  rig.task->attach_target_offset(offset);
+  rig.report.detect_time = rig.now();
+  rig.publish(VisionReport::Stage::detected);
+  rig.step();
+  auto obs = rig.observe(Vec3(-0.74, 0.50, -0.20));
+  obs.theta = 0.6;
+  rig.publish(VisionReport::Stage::analysed, obs);
+  EXPECT_EQ(rig.status().command_rotation, 0.0);  // nothing to turn to before the analysis
+  const double step = config.rotation_speed * kTauS;
+  double previous = 0.0, correction = 0.0;
+  int turned = 0, corrected = 0;
+  for (int i = 0; i < 3000 && rig.task->phase() != CyclePhase::done; ++i) {
+    rig.step();
+    const auto st = rig.status();
+    ASSERT_TRUE(std::isfinite(st.command_rotation));
+    // Rate-limited: never a jump, never over the port's limit.
+    EXPECT_LE(std::abs(st.command_rotation - previous), step + 1e-12);
+    EXPECT_LE(std::abs(rig.port.sent.back().rotation) * rig.port.rotation_quantum(), rig.port.max_rotation_increment());
+    EXPECT_LE(std::abs(rig.port.total_rotation() - st.command_rotation), 0.5e-5 + 1e-12);
+    previous = st.command_rotation;
+    if (st.phase == CyclePhase::synchronise) {
+      // Turned to θ by the time it synchronises; then the drift task's Δθ (0.05 rad) after a while.
+      EXPECT_NEAR(st.command_rotation, obs.theta + correction, correction > 0 && corrected < 2 ? step : 1e-12);
+      if (correction > 0) ++corrected;
+      if (++turned == 50) {
+        correction = 0.05;
+        offset.publish({Vec3::Zero(), correction}, rig.now());
+      }
+    }
+  }
+  EXPECT_GT(corrected, 50);
+  EXPECT_EQ(rig.task->phase(), CyclePhase::done);
+  // Back at the home rotation, the increments summing to zero.
+  EXPECT_NEAR(rig.status().command_rotation, 0.0, 1e-12);
+  EXPECT_NEAR(rig.port.total_rotation(), 0.0, 1e-12);
+  EXPECT_EQ(rig.task->events().clipped_samples, 0);
 }
 
 class BeltSpeed : public ::testing::TestWithParam<int> {};
@@ -233,7 +279,7 @@ TEST(CycleTask, WaitsForAPartThatCouldOnlyBeMetUpstream) {
   // Held until then: only the last increment (the first of the interception) moved the robot.
   ASSERT_GE(rig.port.sent.size(), 2u);
   EXPECT_TRUE(all_zero(std::vector<plant::AlterCounts>(rig.port.sent.begin(), rig.port.sent.end() - 1)));
-  EXPECT_NE(rig.port.sent.back(), (plant::AlterCounts{0, 0, 0}));
+  EXPECT_NE(rig.port.sent.back(), (plant::AlterCounts{}));
   ASSERT_TRUE(rig.task->events().track_start_time);
   EXPECT_DOUBLE_EQ(*rig.task->events().track_start_time, static_cast<double>(rig.k - 1) * kTauS);
 }
@@ -333,7 +379,7 @@ TEST(CycleTask, NeverSendsANonFiniteIncrement) {
   rig.step();
   ASSERT_TRUE(rig.task->events().fault);
   EXPECT_EQ(rig.task->events().fault->code, Reason::Code::command_not_finite);
-  EXPECT_EQ(rig.port.sent.back(), (plant::AlterCounts{0, 0, 0}));  // the robot holds
+  EXPECT_EQ(rig.port.sent.back(), (plant::AlterCounts{}));  // the robot holds
   EXPECT_EQ(rig.port.total(), sent_before);
   EXPECT_EQ(rig.status().command, before);
   EXPECT_TRUE(all_finite(rig.status().command));

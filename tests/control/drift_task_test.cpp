@@ -23,11 +23,11 @@ class ScriptedWristCamera final : public plant::WristCameraPort {
  public:
   ScriptedWristCamera(const vision::WristCameraConfig& config, const vision::Part& part)
       : camera_(config), part_(part) {}
-  plant::WristFrame take_frame(double theta) override {
+  plant::WristFrame take_frame() override {
     ++frames;
     plant::WristFrame f;
     f.taken = true;
-    f.effector = {effector_mm, theta};
+    f.effector = {effector_mm, effector_theta};
     if (blind) return f;  // nothing in the image
     camera_.take(part_, truth, f.effector, 1);
     f.boundary = camera_.boundary_points(f.effector);
@@ -35,6 +35,7 @@ class ScriptedWristCamera final : public plant::WristCameraPort {
   }
   vision::PlanePose truth;
   vision::Vec2 effector_mm = vision::Vec2::Zero();
+  double effector_theta = 0.3;  // rad: the path task turned the wrist to the part's θ
   bool blind = false;
   int frames = 0;
 
@@ -99,6 +100,8 @@ TEST(DriftTask, AimsThenCorrectsByTheMeasuredDrift) {
   EXPECT_NEAR(offset.x(), 3e-3, 0.3e-3);
   EXPECT_NEAR(offset.y(), -2e-3, 0.3e-3);
   EXPECT_NEAR(*task.events().effector_rotation, b.theta + 2 * std::numbers::pi / 180, 0.003);
+  // The path task is handed Δθ, to turn the effector to θ + Δθ.
+  EXPECT_NEAR(task.output().latest()->value.rotation, 2 * std::numbers::pi / 180, 0.003);
 }
 
 TEST(DriftTask, MeasuringOnlyPutsTheTargetBackOnThePart) {
@@ -109,6 +112,7 @@ TEST(DriftTask, MeasuringOnlyPutsTheTargetBackOnThePart) {
   b.run(task, camera, 0, 4.0);
   ASSERT_TRUE(task.events().estimate && task.events().estimate->ok());
   EXPECT_EQ(task.output().latest()->value.offset, Vec3::Zero());
+  EXPECT_EQ(task.output().latest()->value.rotation, 0.0);
 }
 
 TEST(DriftTask, ARefusedMeasurementCorrectsNothingAndSaysWhy) {

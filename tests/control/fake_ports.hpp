@@ -19,6 +19,8 @@ class RecordingPort final : public workcell::plant::RobotPort {
   double quantum() const override { return 1e-5; }
   double sample_period() const override { return 0.0288; }
   double max_increment() const override { return 0.01; }
+  double rotation_quantum() const override { return 1e-5; }        // rad
+  double max_rotation_increment() const override { return 0.05; }  // rad
   workcell::plant::AlterReply alter(const workcell::plant::AlterCounts& c) override {
     sent.push_back(c);
     return {};
@@ -26,8 +28,13 @@ class RecordingPort final : public workcell::plant::RobotPort {
   bool faulted() const override { return fault; }
   workcell::Vec3 total() const {
     workcell::Vec3 t = workcell::Vec3::Zero();
-    for (const auto& c : sent) t += workcell::Vec3(c[0], c[1], c[2]) * quantum();
+    for (const auto& c : sent) t += workcell::Vec3(c.position[0], c.position[1], c.position[2]) * quantum();
     return t;
+  }
+  double total_rotation() const {
+    double r = 0.0;
+    for (const auto& c : sent) r += c.rotation * rotation_quantum();
+    return r;
   }
   std::vector<workcell::plant::AlterCounts> sent;
   bool fault = false;

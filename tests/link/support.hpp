@@ -72,6 +72,8 @@ inline RobotConfig sample_config() {
   return {.quantum = 1e-4,
           .sample_period = 0.0288,
           .max_increment = 0.01,
+          .rotation_quantum = 1.7453292519943296e-05,
+          .max_rotation_increment = 0.09047786842338604,
           .preset_angles = {0.0, -1.5707963267948966, 1.5707963267948966, 0.0, 0.7853981633974483, -0.25},
           .command_timeout_periods = 3};
 }
@@ -90,7 +92,11 @@ inline RobotState sample_state() {
 }
 
 inline RobotCommand sample_command() {
-  return {.state_sequence = 42, .counts = {100, -200, 0x7FFF'FFFF}, .hold = false, .stop = false, .send_config = true};
+  return {.state_sequence = 42,
+          .counts = {{100, -200, 0x7FFF'FFFF}, -1500},
+          .hold = false,
+          .stop = false,
+          .send_config = true};
 }
 
 inline SensorState sample_sensor() {

@@ -102,13 +102,13 @@ TEST(Session, ExchangesAThousandStatesAndCommands) {
     ASSERT_EQ(packet.header.type, MessageType::robot_state);
     EXPECT_EQ(std::get<RobotState>(packet.message), state);
     EXPECT_EQ(packet.header.stamp.echo_sequence, k == 0 ? 1u : applied);  // the robot echoes our last packet
-    RobotCommand command{.state_sequence = packet.header.stamp.sequence, .counts = {k, -k, 2 * k}};
+    RobotCommand command{.state_sequence = packet.header.stamp.sequence, .counts = {{k, -k, 2 * k}, 3 * k}};
     ASSERT_EQ(link.controller.send(command), SendStatus::sent);
 
     ASSERT_EQ(link.robot.receive(packet, kPatience), ReceiveStatus::accepted);
     const auto& received = std::get<RobotCommand>(packet.message);
     EXPECT_EQ(received.state_sequence, state_sequence);
-    EXPECT_EQ(received.counts, (plant::AlterCounts{k, -k, 2 * k}));
+    EXPECT_EQ(received.counts, (plant::AlterCounts{{k, -k, 2 * k}, 3 * k}));
     EXPECT_EQ(packet.header.stamp.echo_sequence, state_sequence);
     applied = packet.header.stamp.sequence;
   }
@@ -213,7 +213,7 @@ TEST(Session, SurvivesABurstOfBadPacketsAndKeepsTheValidOnesInOrder) {
         ++expected.bad_checksum;
         break;
       case 2:  // another version
-        bad[4] = std::byte{2};
+        bad[4] = std::byte{kProtocolVersion + 1};
         ++expected.wrong_version;
         break;
       case 3:  // replayed

@@ -81,6 +81,7 @@ TEST(Wire, PacketsAreLaidOutAsTheProtocolDocumentSays) {
   // docs/protocol.md's example: a RobotCommand answering state 42.
   Bytes payload;
   payload.u32(42).u16(0b100).u32(100).u32(static_cast<std::uint32_t>(-200)).u32(0x7FFF'FFFF);
+  payload.u32(static_cast<std::uint32_t>(-1500));  // the rotation's counts
   EXPECT_EQ(encoded(link::test::sample_command()), seal(18, payload.data));
 
   Bytes state = Bytes{}.u64(0x1'0000'0002).u64(987654321012).u16(0b0001).u16(0).u16(0);
@@ -90,6 +91,7 @@ TEST(Wire, PacketsAreLaidOutAsTheProtocolDocumentSays) {
 
   const auto c = link::test::sample_config();
   Bytes config = Bytes{}.f64(c.quantum).f64(c.sample_period).f64(c.max_increment);
+  config.f64(c.rotation_quantum).f64(c.max_rotation_increment);
   for (double a : c.preset_angles) config.f64(a);
   config.u16(3);
   EXPECT_EQ(encoded(c), seal(16, config.data));
@@ -114,9 +116,9 @@ TEST(Wire, PayloadLengthsAreThoseOfTheMessageTable) {
   auto payload = [](const Message& m) { return encoded(m).size() - kHeaderBytes - kChecksumBytes; };
   EXPECT_EQ(payload(Hello{}), 2u);
   EXPECT_EQ(payload(Bye{}), 2u);
-  EXPECT_EQ(payload(link::test::sample_config()), 74u);
+  EXPECT_EQ(payload(link::test::sample_config()), 90u);
   EXPECT_EQ(payload(link::test::sample_state()), 38u);
-  EXPECT_EQ(payload(link::test::sample_command()), 18u);
+  EXPECT_EQ(payload(link::test::sample_command()), 22u);
   EXPECT_EQ(payload(link::test::sample_sensor()), 44u);
   const auto part = link::test::sample_part(5);
   EXPECT_EQ(payload(part), 106u + 8 * 5 + 1 + part.refusal_detail.length);
@@ -131,10 +133,10 @@ TEST(Wire, PayloadLengthsAreThoseOfTheMessageTable) {
 }
 
 TEST(Wire, CellTruthRoundTripsAndRefusesNonFiniteValues) {
-  const CellTruth truth{123, 0.5, 0.1, {-0.3, 0.5, -0.2}, {-0.31, 0.49, -0.19}};
+  const CellTruth truth{123, 0.5, 0.1, {-0.3, 0.5, -0.2}, {-0.31, 0.49, -0.19}, 0.35, 0.349};
   std::array<std::byte, kMaxPacketBytes> buffer{};
   const auto n = encode(Stamp{}, truth, buffer);
-  EXPECT_EQ(n, kHeaderBytes + 72 + kChecksumBytes);
+  EXPECT_EQ(n, kHeaderBytes + 88 + kChecksumBytes);
   Packet packet;
   ASSERT_EQ(decode(std::span<const std::byte>(buffer).first(n), packet), DecodeStatus::ok);
   EXPECT_EQ(std::get<CellTruth>(packet.message), truth);
@@ -142,6 +144,9 @@ TEST(Wire, CellTruthRoundTripsAndRefusesNonFiniteValues) {
   bad.effector[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(validate(bad), DecodeStatus::non_finite);
   EXPECT_EQ(encode(Stamp{}, bad, buffer), 0u);
+  bad = truth;
+  bad.effector_rotation = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(validate(bad), DecodeStatus::non_finite);
 }
 
 TEST(Wire, FramesLimitIsTheControllersObservationLimit) { EXPECT_EQ(kMaxFrames, control::Observation::kMaxFrames); }
@@ -189,7 +194,7 @@ TEST(Wire, TruncatedAndOverlongPacketsAreRejected) {
 }
 
 TEST(Wire, AnotherVersionIsTheWrongVersionWhateverFollows) {
-  for (const std::uint16_t version : std::initializer_list<std::uint16_t>{0, 2, 0x0100, 0xFFFF}) {
+  for (const std::uint16_t version : std::initializer_list<std::uint16_t>{0, 1, 3, 0x0100, 0xFFFF}) {
     auto bytes = encoded(link::test::sample_state());
     put(bytes, 4, version, 2);
     EXPECT_EQ(decode_bytes(bytes), DecodeStatus::wrong_version);
@@ -207,9 +212,10 @@ TEST(Wire, HeaderFieldsAreChecked) {
   auto bytes = encoded(link::test::sample_command());
   put(bytes, 0, 'X', 1);
   EXPECT_EQ(decode_bytes(bytes), DecodeStatus::bad_magic);
-  EXPECT_EQ(decode_bytes(seal(18, Bytes{}.u32(1).u16(0).u32(0).u32(0).u32(0).data, 0)), DecodeStatus::bad_header);
-  EXPECT_EQ(decode_bytes(seal(18, Bytes{}.u32(1).u16(0).u32(0).u32(0).u32(0).data, 1, 1, 1)), DecodeStatus::bad_header);
-  EXPECT_EQ(decode_bytes(seal(18, Bytes{}.u32(1).u16(0).u32(0).u32(0).u32(0).data, 1)), DecodeStatus::ok);
+  const auto hold = Bytes{}.u32(1).u16(0).u32(0).u32(0).u32(0).u32(0).data;
+  EXPECT_EQ(decode_bytes(seal(18, hold, 0)), DecodeStatus::bad_header);
+  EXPECT_EQ(decode_bytes(seal(18, hold, 1, kProtocolVersion, 1)), DecodeStatus::bad_header);
+  EXPECT_EQ(decode_bytes(seal(18, hold, 1)), DecodeStatus::ok);
   for (const std::uint16_t type : std::initializer_list<std::uint16_t>{0, 3, 15, 19, 35, 0xFFFF})
     EXPECT_EQ(decode_bytes(seal(type, Bytes{}.u16(1).data)), DecodeStatus::unknown_type) << type;
 }
@@ -222,7 +228,7 @@ TEST(Wire, NonFiniteValuesAreRejected) {
     Message message;
     std::vector<std::size_t> offsets;
   } cases[] = {
-      {link::test::sample_config(), {0, 8, 16, 24, 32, 40, 48, 56, 64}},
+      {link::test::sample_config(), {0, 8, 16, 24, 32, 40, 48, 56, 64, 72, 80}},
       {link::test::sample_sensor(), {16, 36}},
       {link::test::sample_part(3), {6, 14, 22, 38, 46, 86, 96, 106, 114, 122}},
   };
@@ -265,12 +271,22 @@ TEST(Wire, FieldsOutOfRangeAreRejected) {
   EXPECT_EQ(status(17, state_payload(0b0001, 0, 1)), DecodeStatus::out_of_range);  // missed, not holding
   EXPECT_EQ(status(17, state_payload(0b0111, 4, 4)), DecodeStatus::out_of_range);  // ready while faulted
 
-  auto command = [](std::uint32_t state, std::uint16_t flags, std::int32_t x) {
-    return Bytes{}.u32(state).u16(flags).u32(static_cast<std::uint32_t>(x)).u32(0).u32(0).data;
+  auto command = [](std::uint32_t state, std::uint16_t flags, std::int32_t x, std::int32_t rotation = 0) {
+    return Bytes{}
+        .u32(state)
+        .u16(flags)
+        .u32(static_cast<std::uint32_t>(x))
+        .u32(0)
+        .u32(0)
+        .u32(static_cast<std::uint32_t>(rotation))
+        .data;
   };
   EXPECT_EQ(status(18, command(5, 0b001, 0)), DecodeStatus::ok);
-  EXPECT_EQ(status(18, command(5, 0b001, 1)), DecodeStatus::out_of_range);   // hold with counts
-  EXPECT_EQ(status(18, command(5, 0b010, -1)), DecodeStatus::out_of_range);  // stop with counts
+  EXPECT_EQ(status(18, command(5, 0, 10, -7)), DecodeStatus::ok);
+  EXPECT_EQ(status(18, command(5, 0b001, 1)), DecodeStatus::out_of_range);      // hold with counts
+  EXPECT_EQ(status(18, command(5, 0b001, 0, 1)), DecodeStatus::out_of_range);   // hold with a rotation
+  EXPECT_EQ(status(18, command(5, 0b010, 0, -1)), DecodeStatus::out_of_range);  // stop with a rotation
+  EXPECT_EQ(status(18, command(5, 0b010, -1)), DecodeStatus::out_of_range);     // stop with counts
   EXPECT_EQ(status(18, command(5, 0b1000, 0)), DecodeStatus::out_of_range);
   EXPECT_EQ(status(18, command(0, 0, 0)), DecodeStatus::out_of_range);  // answers no state
 
@@ -293,6 +309,12 @@ TEST(Wire, FieldsOutOfRangeAreRejected) {
   EXPECT_EQ(validate(config), DecodeStatus::out_of_range);
   config = link::test::sample_config();
   config.quantum = 0;
+  EXPECT_EQ(validate(config), DecodeStatus::out_of_range);
+  config = link::test::sample_config();
+  config.rotation_quantum = 0;
+  EXPECT_EQ(validate(config), DecodeStatus::out_of_range);
+  config = link::test::sample_config();
+  config.max_rotation_increment = -0.01;
   EXPECT_EQ(validate(config), DecodeStatus::out_of_range);
   auto sensor = link::test::sample_sensor();
   sensor.resolution = -1e-5;

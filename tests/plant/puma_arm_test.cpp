@@ -2,9 +2,12 @@
 // saturation, the counters with the thesis's controller model, and the trace columns.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "../robot/support.hpp"
+#include "workcell/plant/cartesian_point_arm.hpp"
 #include "workcell/plant/puma_arm.hpp"
 
 namespace workcell::plant {
@@ -37,7 +40,7 @@ void follow_line(Arm& arm, Check check) {
   constexpr double dt = 4e-3, duration = 1.5;
   for (double t = dt; t <= duration + 1e-9; t += dt) {
     const Vec3 sp = line_setpoint(t, duration);
-    arm.step(sp, dt);
+    arm.step({sp}, dt);
     ASSERT_FALSE(arm.fault()) << *arm.fault();
     check(sp);
   }
@@ -56,7 +59,7 @@ Vec3 drive_sideways_until_fault(Arm& arm) {
   Vec3 sp = kStart;
   for (int steps = 0; !arm.fault() && steps < 10000; ++steps) {
     sp.y() += 0.2 * 1e-3;
-    arm.step(sp, 1e-3);
+    arm.step({sp}, 1e-3);
   }
   return sp;
 }
@@ -78,12 +81,56 @@ TEST(KinematicArm, FollowsEverySetpointExactlyWithTheToolPointingDown) {
   constexpr double dt = 4e-3, duration = 1.5;
   for (double t = dt; t <= duration + 1e-9; t += dt) {
     const Vec3 sp = line_setpoint(t, duration);
-    arm.step(sp, dt);
+    arm.step({sp}, dt);
     ASSERT_FALSE(arm.fault()) << *arm.fault();
     EXPECT_LT((arm.tool_position() - sp).norm(), 1e-9);
     EXPECT_TRUE(points_down(arm));
   }
   EXPECT_NEAR(arm.tool_position().x(), kStart.x() + 0.25, 1e-3);
+}
+
+TEST(KinematicArm, TurnsItsToolAboutTheBaseZAsCommanded) {
+  // Along x and turning to 30° at 60°/s: the forward kinematics of the joints give the setpoint's
+  // rotation, the tool still pointing down, and the turn is about the tool point.
+  const RobotModel model = support::puma560();
+  KinematicArm arm(model, model);
+  ASSERT_FALSE(arm.reset(kStart));
+  const Mat3 start = arm.arm_kinematics().forward(arm.joints()).rotation;
+  EXPECT_NEAR(arm.tool_rotation(), 0.0, 1e-15);
+  constexpr double dt = 4e-3, duration = 1.5;
+  for (double t = dt; t <= duration + 1e-9; t += dt) {
+    const ToolPose sp{line_setpoint(t, duration), std::min(t, 0.5) * M_PI / 3};
+    arm.step(sp, dt);
+    ASSERT_FALSE(arm.fault()) << *arm.fault();
+    const Mat3 r = arm.arm_kinematics().forward(arm.joints()).rotation;
+    const Mat3 expected = Eigen::AngleAxisd(sp.rotation, Vec3::UnitZ()).toRotationMatrix() * start;
+    EXPECT_LT((r - expected).norm(), 1e-9) << t;
+    EXPECT_NEAR(arm.tool_rotation(), sp.rotation, 1e-9) << t;
+    EXPECT_LT((arm.tool_position() - sp.position).norm(), 1e-9);
+    EXPECT_TRUE(points_down(arm));
+  }
+  EXPECT_NEAR(arm.tool_rotation(), M_PI / 6, 1e-9);
+  arm.step({kStart, std::nan("")}, dt);  // a rotation that is not a number stops it
+  EXPECT_TRUE(arm.fault());
+}
+
+TEST(DynamicArm, FollowsATurnOfTheTool) {
+  const RobotModel model = support::puma560();
+  DynamicArm arm(model, model);
+  ASSERT_FALSE(arm.reset(kStart));
+  for (int k = 1; k <= 1500; ++k) arm.step({kStart, std::min(k * 1e-3, 0.5) * M_PI / 9}, 1e-3);  // to 10° at 20°/s
+  ASSERT_FALSE(arm.fault()) << *arm.fault();
+  EXPECT_NEAR(arm.tool_rotation(), M_PI / 18, 1e-4);
+  EXPECT_LT((arm.tool_position() - kStart).norm(), 1e-4);
+}
+
+TEST(CartesianPointArm, KeepsTheRotationItIsGiven) {
+  CartesianPointArm arm;
+  ASSERT_FALSE(arm.reset(kStart));
+  arm.step({kStart, 0.25}, 1e-3);
+  EXPECT_EQ(arm.tool_rotation(), 0.25);
+  ASSERT_FALSE(arm.reset(kStart));
+  EXPECT_EQ(arm.tool_rotation(), 0.0);
 }
 
 TEST(KinematicArm, StopsWithAReasonAtAJointLimitAndHolds) {
@@ -96,7 +143,7 @@ TEST(KinematicArm, StopsWithAReasonAtAJointLimitAndHolds) {
       << *arm.fault();
   EXPECT_LE(arm.joints()[0], 20 * M_PI / 180);
   const Joints held = arm.joints();
-  arm.step(kStart, 1e-3);
+  arm.step({kStart}, 1e-3);
   EXPECT_EQ(arm.joints(), held);
   EXPECT_TRUE(arm.fault());
   EXPECT_FALSE(arm.reset(kStart));  // a reset clears the fault
@@ -110,16 +157,16 @@ TEST(KinematicArm, StopsBeforeASingularityAndOutOfReach) {
   Vec3 sp = kStart;
   while (!arm.fault() && sp.x() > 0) {
     sp.x() -= 0.2e-3;  // towards the robot: the forearm turns vertical over the wrist
-    arm.step(sp, 1e-3);
+    arm.step({sp}, 1e-3);
   }
   ASSERT_TRUE(arm.fault());
   EXPECT_NE(arm.fault()->find("wrist singularity"), std::string::npos) << *arm.fault();
   ASSERT_FALSE(arm.reset(kStart));
-  arm.step(Vec3(2.0, 0.0, 0.0), 1e-3);
+  arm.step({Vec3(2.0, 0.0, 0.0)}, 1e-3);
   ASSERT_TRUE(arm.fault());
   EXPECT_NE(arm.fault()->find("out of reach"), std::string::npos) << *arm.fault();
   EXPECT_TRUE(arm.reset(Vec3(0.0, 0.0, 2.0)));  // unreachable start
-  arm.step(Vec3(std::nan(""), 0, 0), 1e-3);
+  arm.step({Vec3(std::nan(""), 0, 0)}, 1e-3);
   EXPECT_TRUE(arm.fault());
 }
 
@@ -173,7 +220,7 @@ TEST(DynamicArm, HoldsTheArmAtRestAgainstGravity) {
     ASSERT_FALSE(arm.reset(kStart));
     double worst = 0;
     for (int k = 0; k < 2000; ++k) {  // 2 s
-      arm.step(kStart, 1e-3);
+      arm.step({kStart}, 1e-3);
       worst = std::max(worst, (arm.tool_position() - kStart).norm());
     }
     EXPECT_FALSE(arm.fault());
@@ -191,7 +238,7 @@ TEST(DynamicArm, HoldsAnUnknownPayloadOnceTheIntegralHasTakenIt) {
   ASSERT_FALSE(arm.reset(kStart));
   double worst = 0;
   for (int k = 0; k < 2000; ++k) {
-    arm.step(kStart, 1e-3);
+    arm.step({kStart}, 1e-3);
     worst = std::max(worst, (arm.tool_position() - kStart).norm());
   }
   EXPECT_FALSE(arm.fault());
@@ -230,7 +277,7 @@ TEST(DynamicArm, ReportsSaturationAndStopsWhenItLasts) {
   int steps = 0;
   bool saw_saturation = false;
   while (!arm.fault() && steps < 2000) {
-    arm.step(reach, 1e-3);
+    arm.step({reach}, 1e-3);
     saw_saturation = saw_saturation || arm.saturated()[1];
     ++steps;
   }
@@ -253,9 +300,9 @@ TEST(DynamicArm, StopsAtAJointLimitAndComesToRest) {
   EXPECT_NE(arm.fault()->find("joint 1 (waist) would leave its limits"), std::string::npos) << *arm.fault();
   // It comes to rest (Coulomb friction makes the last of it a slow creep): within a second its
   // joints move less than 0.1 degree in 100 ms.
-  for (int k = 0; k < 900; ++k) arm.step(sp, 1e-3);
+  for (int k = 0; k < 900; ++k) arm.step({sp}, 1e-3);
   const Joints before = arm.joints();
-  for (int k = 0; k < 100; ++k) arm.step(sp, 1e-3);
+  for (int k = 0; k < 100; ++k) arm.step({sp}, 1e-3);
   EXPECT_LT((arm.joints() - before).cwiseAbs().maxCoeff(), 0.1 * M_PI / 180);
   EXPECT_LT(arm.joints()[0], 20.5 * M_PI / 180);
 }

@@ -9,9 +9,11 @@ namespace {
 
 link::RobotConfig config() {
   link::RobotConfig c;
-  c.quantum = 1e-5;         // 0.01 mm a count
-  c.sample_period = 0.004;  // 4 ms
-  c.max_increment = 0.004;  // 400 counts a period
+  c.quantum = 1e-5;                           // 0.01 mm a count
+  c.sample_period = 0.004;                    // 4 ms
+  c.max_increment = 0.004;                    // 400 counts a period
+  c.rotation_quantum = 0x1p-16;               // rad a count, exact in binary
+  c.max_rotation_increment = 1000 * 0x1p-16;  // 1000 counts a period
   return c;
 }
 
@@ -47,6 +49,27 @@ TEST(CellLinkPorts, WhatIsResentStaysWithinTheRobotsLimitAndTheRestFollows) {
   EXPECT_EQ(link.take_command(), (plant::AlterCounts{200, 0, 0}));
   EXPECT_GT(link.alter({500, 0, 0}).increment, 0.0);  // over the limit: refused before it leaves
   EXPECT_FALSE(link.alter({500, 0, 0}).accepted());
+}
+
+TEST(CellLinkPorts, TheRotationIsResentWithinItsOwnLimit) {
+  CellLink link(config());
+  link.update(state(link::CommandResult::not_ready));
+  ASSERT_TRUE(link.alter({{100, 0, 0}, 800}).accepted());
+  EXPECT_EQ(link.take_command(), (plant::AlterCounts{{100, 0, 0}, 800}));
+  link.update(state(link::CommandResult::over_speed_limit));  // refused: all of it goes again
+  ASSERT_TRUE(link.alter({{0, 0, 0}, -300}).accepted());
+  EXPECT_EQ(link.take_command(), (plant::AlterCounts{{100, 0, 0}, 500}));
+  link.update(state(link::CommandResult::missed));
+  ASSERT_TRUE(link.alter({{0, 0, 0}, 900}).accepted());
+  EXPECT_EQ(link.take_command(), (plant::AlterCounts{{100, 0, 0}, 1000}));  // 1400 owed, 1000 allowed
+  link.update(state(link::CommandResult::applied));
+  EXPECT_EQ(link.take_command(), (plant::AlterCounts{{0, 0, 0}, 400}));
+  EXPECT_EQ(link.resent_commands(), 2u);
+  // Over the wrist's limit: refused before it leaves, and said in degrees.
+  const auto reply = link.alter({{0, 0, 0}, -1001});
+  EXPECT_EQ(reply.refusal, plant::AlterReply::Refusal::over_rotation_limit);
+  EXPECT_EQ(reply.increment, 1001 * 0x1p-16);
+  EXPECT_EQ(link.take_command(), plant::AlterCounts{});
 }
 
 TEST(CellLinkPorts, EachNumberedDetectorEventIsOneEvent) {

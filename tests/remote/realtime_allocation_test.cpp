@@ -75,6 +75,8 @@ TEST(RealtimeAllocation, TheControllersPortsOverTheLinkDoNotAllocate) {
   config.quantum = 1e-5;
   config.sample_period = 0.0288;
   config.max_increment = 0.0288;
+  config.rotation_quantum = 1.745e-5;
+  config.max_rotation_increment = 0.09;
   remote::CellLink cell(config);
   link::RobotState state;
   link::SensorState sensor;
@@ -85,7 +87,7 @@ TEST(RealtimeAllocation, TheControllersPortsOverTheLinkDoNotAllocate) {
     cell.update(state);
     sensor.belt_counts = i;
     cell.update(sensor);
-    (void)cell.alter({i % 50, 1, 0});
+    (void)cell.alter({{i % 50, 1, 0}, i % 30});
     (void)cell.take_command();
     (void)cell.registers();
     (void)cell.belt_position();

@@ -30,6 +30,16 @@ double final_error_mm(const RunResult& run) {
   return e;
 }
 
+// The arm's true tool rotation less the part's true orientation at the last synchronisation sample, deg.
+double final_rotation_error_deg(const RunResult& run) {
+  const auto& t = run.trace;
+  const auto effector = t.column("effector_rotation_deg"), part = t.column("workpiece_theta_deg");
+  double e = NAN;
+  for (const auto& r : t.rows)
+    if (std::string_view(r.phase) == "synchronise") e = r.values[effector] - r.values[part];
+  return e;
+}
+
 RunResult run_drifting(bool correct) {
   return simulate(load_scenario(scenario_path("drifting-part"),
                                 {std::string("wrist_camera.correct=") + (correct ? "true" : "false")}));
@@ -54,11 +64,43 @@ TEST(DriftCorrection, TheWristCameraCutsTheFinalErrorOfADriftingPartAtLeastThree
   EXPECT_NEAR(without.summary.drift->estimate->translation_mm.x(), e.translation_mm.x(), 1e-9);
 }
 
+TEST(DriftCorrection, TheEffectorTurnsWithThePartAndTheCorrectionCutsTheRotationErrorAtLeastThreefold) {
+  // The same runs. The effector turns to the primary image's θ (20.03°) during the interception and
+  // by the measured Δθ (2.95°) after the frame; the part is at 23°. At the last synchronisation sample
+  // the PUMA's true tool rotation is 0.027° off the part's with the correction, 2.973° without.
+  const auto with = run_drifting(true);
+  const auto without = run_drifting(false);
+  const double r_with = final_rotation_error_deg(with), r_without = final_rotation_error_deg(without);
+  EXPECT_GT(std::abs(r_without), 2.5);  // the 3° knock, less the primary image's error
+  EXPECT_LT(std::abs(r_with) * 3, std::abs(r_without))
+      << r_with << " deg with the correction, " << r_without << " deg without";
+  // Every command within the wrist's limits (the path task's 90°/s), and none clipped or refused.
+  const auto& s = with.scenario;
+  const double per_sample = s.controller.cycle.rotation_speed * s.controller.timing.sample_period;
+  EXPECT_LE(per_sample, s.plant.motion_controller.max_rotation_speed * s.controller.timing.sample_period);
+  const auto command = with.trace.column("command_rotation_deg");
+  for (std::size_t i = 1; i < with.trace.rows.size(); ++i) {
+    const double now = with.trace.rows[i].values[command], before = with.trace.rows[i - 1].values[command];
+    ASSERT_TRUE(std::isfinite(now));
+    EXPECT_LE(std::abs(now - before) * 3.14159265358979323846 / 180, per_sample + 1e-9) << i;
+  }
+  EXPECT_EQ(with.summary.clipped_samples, 0);
+  EXPECT_EQ(with.summary.status, without.summary.status);
+  // Back home unturned.
+  EXPECT_NEAR(with.trace.rows.back().values[with.trace.column("effector_rotation_deg")], 0.0, 1e-6);
+}
+
+TEST(DriftCorrection, WithoutOrientingTheEffectorTheTraceHasNoRotationColumns) {
+  const auto run = simulate(load_scenario(scenario_path("thesis-cell-camera")));
+  EXPECT_THROW(run.trace.column("effector_rotation_deg"), std::out_of_range);
+}
+
 TEST(DriftCorrection, InAnIdealCellTheCorrectionLeavesOnlyTheMeasurementsError) {
   std::vector<std::string> o = test_support::no_plant_errors();
   o.push_back("robot.arm=cartesian-point");
   const auto run = simulate(load_scenario(scenario_path("drifting-part"), o));
   EXPECT_LT(final_error_mm(run), 0.3);
+  EXPECT_LT(std::abs(final_rotation_error_deg(run)), 0.1);
 }
 
 TEST(DriftCorrection, WithoutTheSectionsNothingDriftsAndNoWristCameraRuns) {
@@ -76,11 +118,11 @@ TEST(DriftCorrection, TheStrobeMustRechargeBetweenFrames) {
   plant.observe(1.0);
   auto* camera = plant.ports().wrist_camera;
   ASSERT_NE(camera, nullptr);
-  EXPECT_TRUE(camera->take_frame(0.3).taken);
+  EXPECT_TRUE(camera->take_frame().taken);
   plant.observe(1.0 + s.plant.wrist_camera->recharge_s - 0.01);
-  EXPECT_FALSE(camera->take_frame(0.3).taken);
+  EXPECT_FALSE(camera->take_frame().taken);
   plant.observe(1.0 + s.plant.wrist_camera->recharge_s);
-  EXPECT_TRUE(camera->take_frame(0.3).taken);
+  EXPECT_TRUE(camera->take_frame().taken);
 }
 
 // The drifting-part scenario edited by a regex replacement: its error text, or "" if valid.
@@ -118,6 +160,16 @@ TEST(DriftCorrectionScenario, BadKeysAreRefusedAtTheirLines) {
   EXPECT_THAT(error_after("columns = 256", "colums = 256"), HasSubstr("wrist_camera.colums: unknown key"));
   EXPECT_THAT(error_after("field_mm = \\[128.0, 64.0\\]", "field_mm = [0.5, 64.0]"),
               HasSubstr(at("field_mm") + "wrist_camera.field_mm"));
+  EXPECT_THAT(error_after("orient_effector = true", "orient_effector = false"),
+              HasSubstr(at("orient_effector") + "path.orient_effector: must be true with a wrist camera"));
+  EXPECT_THAT(error_after("orient_effector = true", "orient_effector = 1"),
+              HasSubstr(at("orient_effector") + "path.orient_effector"));
+  EXPECT_THAT(error_after("rotation_speed_deg_s = 90.0", "rotation_speed_deg_s = 0.0"),
+              HasSubstr(at("rotation_speed_deg_s") + "path.rotation_speed_deg_s"));
+  EXPECT_THAT(error_after("max_speed_mm_s = 1000.0", "max_speed_mm_s = 1000.0\nmax_rotation_speed_deg_s = 60.0"),
+              HasSubstr("motion_controller.max_rotation_speed_deg_s: must be at least path.rotation_speed_deg_s"));
+  EXPECT_THAT(error_after("max_speed_mm_s = 1000.0", "max_speed_mm_s = 1000.0\nalter_rotation_quantum_deg = -1"),
+              HasSubstr("motion_controller.alter_rotation_quantum_deg"));
 }
 
 TEST(DriftCorrectionScenario, TheWristCameraNeedsALibraryPart) {

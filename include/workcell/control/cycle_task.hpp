@@ -14,6 +14,7 @@
 #include "workcell/control/observation.hpp"
 #include "workcell/control/reason.hpp"
 #include "workcell/control/task.hpp"
+#include "workcell/geometry/units.hpp"
 #include "workcell/planning/path_model.hpp"
 #include "workcell/planning/point_to_point.hpp"
 #include "workcell/plant/ports.hpp"
@@ -45,20 +46,27 @@ struct CycleConfig {
   planning::MoveLimits return_move;
   int speed_window = 1;  // samples over which v_c[k] is measured from the encoder (1 … kMaxSpeedWindow)
   static constexpr int kMaxSpeedWindow = 100;
+  // Turn the effector to the part's orientation θ while tracking it (the thesis synchronises "with
+  // the robot rotated to the part's orientation", I.5), and back to the home rotation on return, at
+  // rotation_speed. Off: the rotation count is always zero.
+  bool orient_effector = false;
+  double rotation_speed = 90 * units::deg;  // rad/s
 };
 
 // Published every sample.
 struct CycleStatus {
   CyclePhase phase = CyclePhase::idle;
-  Vec3 command = Vec3::Zero();  // p_r[k] after this sample's increment (the path task's, unquantised)
-  std::optional<Vec3> part;     // p_w[k] when the part is known
-  double belt_speed = 0.0;      // v_c[k] as measured
+  Vec3 command = Vec3::Zero();    // p_r[k] after this sample's increment (the path task's, unquantised)
+  std::optional<Vec3> part;       // p_w[k] when the part is known
+  double belt_speed = 0.0;        // v_c[k] as measured
+  double command_rotation = 0.0;  // rad, the effector's rotation after this sample's increment
 };
 
 // Where the path task's target lies from the part's position p_w (the drift task's aiming pose and
 // correction, appendix I.5).
 struct TargetOffset {
   Vec3 offset = Vec3::Zero();  // m, cell frame
+  double rotation = 0.0;       // rad, added to the part's θ (with CycleConfig::orient_effector)
 };
 
 // What happened in the cycle, for the summary.
@@ -90,13 +98,17 @@ class CycleTask final : public Task {
   // Closes the outer loop: while synchronising, the latest output of the feedback task (a position
   // offset along x) is added to every increment (5.8).
   void attach_feedback(const Channel<FeedbackSample>& feedback) { feedback_.emplace(feedback); }
-  // While tracking, the target is p_w plus the latest of these (control/drift_task.hpp).
+  // While tracking, the target is p_w plus the latest of these, and the rotation θ plus its rotation
+  // (control/drift_task.hpp).
   void attach_target_offset(const Channel<TargetOffset>& offset) { target_offset_.emplace(offset); }
 
  private:
   double measure_belt_speed(std::int64_t counts, double now);
   Vec3 track(double now, const Vec3& part, double belt_speed);
   Vec3 rest_position() const;  // where the robot goes back to after the cycle
+  // This sample's change of the effector's rotation: toward θ (plus the target offset's) while
+  // tracking, toward the home rotation otherwise, no faster than rotation_speed.
+  double turn(const std::optional<TargetOffset>& offset) const;
   void finish_with(CyclePhase phase, double now);
 
   CycleConfig config_;

@@ -1,11 +1,13 @@
 #pragma once
 // Incremental image processing in the cycle (appendix I.5): once the robot has synchronised with the
-// part, the drift task turns the camera with the effector to the part's θ and moves the effector
-// onto the aiming pose (its target offset by R(θ)·(r_p − r_w), so the wrist camera's window is
-// centred on M), lets it settle, takes one secondary image, measures the part's drift since the
-// primary image, and hands the path task the correction: the target offset becomes Δr_r, the
-// compensation vector (I.13) being the change, and the effector's rotation θ + Δθ. Offsets move at
-// a limited speed, so the robot can follow. docs/wrist_camera.md.
+// part (the path task has turned the effector, and the camera with it, to the part's θ), the drift
+// task moves the effector onto the aiming pose (its target offset by R(θ)·(r_p − r_w), so the
+// wrist camera's window is centred on M), lets it settle, takes one secondary image, measures the
+// part's drift since the primary image, and hands the path task the correction: the target offset
+// becomes Δr_r, the compensation vector (I.13) being the change, and the effector's rotation
+// θ + Δθ (the path task turns it, CycleConfig::orient_effector). The position offset moves at a
+// limited speed, so the robot can follow; the path task limits the rotation's speed.
+// docs/wrist_camera.md.
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +63,7 @@ class DriftTask final : public Task {
   std::optional<double> synchronising_since_, settled_since_, last_step_;
   Stage stage_ = Stage::waiting;
   Vec3 offset_ = Vec3::Zero(), goal_ = Vec3::Zero();  // m, added to the part's position p_w
+  double rotation_ = 0.0;                             // rad, added to the part's θ: Δθ once measured
   DriftEvents events_;
   Channel<TargetOffset> output_;
 };

@@ -15,7 +15,7 @@
 
 namespace workcell::link {
 
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: the effector's rotation
 inline constexpr int kJoints = 6;
 inline constexpr int kMaxFrames = 64;  // frames of one part: control::Observation::kMaxFrames
 inline constexpr int kFrameWidthPx = 128;
@@ -59,6 +59,8 @@ struct RobotConfig {
   double quantum = 0.0;                         // m per count of a command
   double sample_period = 0.0;                   // s, one command per period (τs)
   double max_increment = 0.0;                   // m, largest |increment| the robot accepts per period
+  double rotation_quantum = 0.0;                // rad per rotation count of a command
+  double max_rotation_increment = 0.0;          // rad, largest |rotation| the robot accepts per period
   std::array<double, kJoints> preset_angles{};  // rad, DH angles the joint counters were preset at
   // N: periods without a valid command after which the robot stops with a command-timeout fault.
   std::uint16_t command_timeout_periods = 0;
@@ -81,7 +83,7 @@ inline constexpr std::uint16_t kFirstRobotFaultCode = 0x8000;
 enum class CommandResult : std::uint16_t {
   applied = 0,
   missed = 1,            // no valid command for that state arrived in time: held
-  over_speed_limit = 2,  // |increment| above max_increment: refused, held
+  over_speed_limit = 2,  // |increment| above max_increment, or |rotation| above max_rotation_increment: refused, held
   hold_requested = 3,
   not_ready = 4,  // not ready or faulted: held
 };
@@ -107,7 +109,8 @@ struct RobotState {
 struct RobotCommand {
   static constexpr MessageType kType = MessageType::robot_command;
   std::uint32_t state_sequence = 0;  // the RobotState packet it answers
-  plant::AlterCounts counts{};       // counts of the quantum along x, y, z of the cell frame
+  plant::AlterCounts counts{};       // counts of the quantum along x, y, z of the cell frame, and of the
+                                     // rotation quantum about its z
   bool hold = false;                 // apply nothing this period (counts are zero)
   bool stop = false;                 // stop and report FaultCode::stop_requested (counts are zero)
   bool send_config = false;          // the robot sends a RobotConfig after this
@@ -178,6 +181,8 @@ struct CellTruth {
   double belt_speed = 0.0;              // m/s
   std::array<double, 3> part_target{};  // m, cell frame: the part's true target point
   std::array<double, 3> effector{};     // m, cell frame: the arm's true tool position
+  double part_theta = 0.0;              // rad: the part's true orientation on the belt
+  double effector_rotation = 0.0;       // rad: the arm's true tool rotation about the base z
   bool operator==(const CellTruth&) const = default;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // The physical arm as the (simulated) motion controller drives it. The controller hands it one
 // Cartesian tool setpoint per fine step; the arm moves (exactly, or through its joint servos and
-// dynamics) and reports where its tool really is. Implementations: CartesianPointArm (a point that
+// dynamics) and reports where its tool really is and how it is turned. Implementations: CartesianPointArm (a point that
 // follows the setpoints) and the PUMA 560 arms built on the robot module.
 #include <optional>
 #include <string>
@@ -14,6 +14,13 @@
 
 namespace workcell::plant {
 
+// Where the tool should be: its position, and its rotation about the base z from the orientation it
+// had at reset (rad, counter-clockwise seen from above).
+struct ToolPose {
+  Vec3 position = Vec3::Zero();
+  double rotation = 0.0;
+};
+
 class Arm {
  public:
   virtual ~Arm() = default;
@@ -23,8 +30,10 @@ class Arm {
   virtual std::optional<std::string> reset(const Vec3& tool_position) = 0;
   // Follows `setpoint` for one fine step of `dt` seconds. When it cannot (joint limit, singularity,
   // torque saturation it cannot ride out) it stops, holds, and fault() says why; further steps hold.
-  virtual void step(const Vec3& setpoint, double dt) = 0;
+  virtual void step(const ToolPose& setpoint, double dt) = 0;
   virtual Vec3 tool_position() const = 0;  // true tool position, metres
+  // True rotation of the tool about the base z from its orientation at reset, rad.
+  virtual double tool_rotation() const = 0;
   virtual std::optional<std::string> fault() const = 0;
 
   // Extra trace columns (e.g. joint angles, counter readings, torques) and their current values,

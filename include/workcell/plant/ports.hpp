@@ -16,14 +16,20 @@
 
 namespace workcell::plant {
 
-// One incremental Cartesian command: integer counts of the port's quantum per axis (x, y, z).
-using AlterCounts = std::array<std::int32_t, 3>;
+// One incremental command: integer counts of the port's position quantum per axis (x, y, z of the
+// cell frame), and of its rotation quantum about the cell's vertical axis (the tool's roll about
+// the base z, counter-clockwise seen from above). `AlterCounts{dx, dy, dz}` moves without turning.
+struct AlterCounts {
+  std::array<std::int32_t, 3> position{};
+  std::int32_t rotation = 0;
+  bool operator==(const AlterCounts&) const = default;
+};
 
 struct AlterReply {
-  enum class Refusal : std::uint8_t { none, no_sample_open, over_speed_limit };
+  enum class Refusal : std::uint8_t { none, no_sample_open, over_speed_limit, over_rotation_limit };
   Refusal refusal = Refusal::none;  // refused: the robot then holds for this sample
-  double increment = 0.0;           // m, |increment| (over_speed_limit)
-  double limit = 0.0;               // m per sample (over_speed_limit)
+  double increment = 0.0;           // m, |increment| (over_speed_limit); rad, |rotation| (over_rotation_limit)
+  double limit = 0.0;               // m or rad per sample, the limit it exceeds
   bool accepted() const { return refusal == Refusal::none; }
 };
 std::string describe(const AlterReply& reply);
@@ -31,9 +37,11 @@ std::string describe(const AlterReply& reply);
 class RobotPort {
  public:
   virtual ~RobotPort() = default;
-  virtual double quantum() const = 0;        // metres per count
-  virtual double sample_period() const = 0;  // s, one increment per period
-  virtual double max_increment() const = 0;  // metres, largest accepted |increment| per period
+  virtual double quantum() const = 0;                 // metres per count
+  virtual double sample_period() const = 0;           // s, one increment per period
+  virtual double max_increment() const = 0;           // metres, largest accepted |increment| per period
+  virtual double rotation_quantum() const = 0;        // rad per rotation count
+  virtual double max_rotation_increment() const = 0;  // rad, largest accepted |rotation| per period
   // The increment for the current sample period; at most one per period (a later call replaces it).
   virtual AlterReply alter(const AlterCounts& counts) = 0;
   // Set when the robot stopped on its own (joint limit, singularity, servo fault); the robot's
@@ -114,9 +122,9 @@ struct WristFrame {
 class WristCameraPort {
  public:
   virtual ~WristCameraPort() = default;
-  // Takes a frame now with the effector turned to effector_theta (rad; the wrist's rotation is the
-  // controller's to command). Called once per measurement: not on the periodic path.
-  virtual WristFrame take_frame(double effector_theta) = 0;
+  // Takes a frame now, the camera turned as the wrist really is (its rotation in `effector`).
+  // Called once per measurement: not on the periodic path.
+  virtual WristFrame take_frame() = 0;
 };
 
 }  // namespace workcell::plant

@@ -1,7 +1,8 @@
 #pragma once
 // PUMA 560 arms for the simulated plant (built on the robot module). The motion controller turns each Cartesian tool
-// setpoint into joints with the inverse kinematics of its nominal model (`controller`), keeping the tool orientation it
-// had at reset (pointing down) and the posture chosen there, and taking the solution nearest the previous joints; the
+// setpoint into joints with the inverse kinematics of its nominal model (`controller`), the tool orientation being the
+// one it had at reset (pointing down) turned about the base z by the setpoint's rotation, keeping the posture chosen
+// there, and taking the solution nearest the previous joints; the
 // physical arm (`arm`) then moves: exactly (KinematicArm) or through per-joint servos and its dynamics (DynamicArm).
 // Both models must use the same joint coordinates (docs/robot.md).
 #include <array>
@@ -42,6 +43,8 @@ class PumaArm : public Arm {
   std::string_view name() const override { return name_; }
   std::optional<std::string> reset(const Vec3& tool_position) override;
   Vec3 tool_position() const override;
+  // From the real arm's forward kinematics: the yaw of its tool from where it was at reset.
+  double tool_rotation() const override;
   std::optional<std::string> fault() const override { return fault_; }
   std::vector<std::string> trace_columns() const override;
   void append_trace_values(std::vector<double>& row) const override;
@@ -60,7 +63,7 @@ class PumaArm : public Arm {
   PumaArm(RobotModel arm, RobotModel controller, ArmOptions options, std::string kind, bool has_torques);
   // The controller's joint target for a setpoint `dt` seconds on; sets the fault and returns
   // nullopt when the arm must stop.
-  std::optional<Joints> target_for(const Vec3& setpoint, double dt);
+  std::optional<Joints> target_for(const ToolPose& setpoint, double dt);
   void stop(std::string reason) { fault_ = std::move(reason); }
   ConfigurationFilter posture() const;
   // Feeds the encoders the current joints.
@@ -76,8 +79,11 @@ class PumaArm : public Arm {
 
  private:
   std::string name_;
+  Mat3 orientation(double rotation) const;  // the controller's tool orientation turned by `rotation`
+
   bool has_torques_;
-  Mat3 tool_rotation_;
+  Mat3 tool_rotation_;                         // the controller's, at reset: pointing down
+  Mat3 reset_orientation_ = Mat3::Identity();  // the real arm's, at reset
   std::optional<std::string> fault_;
   std::optional<JointCounters> counters_;
   Joints counter_start_ = Joints::Zero();
@@ -88,7 +94,7 @@ class PumaArm : public Arm {
 class KinematicArm final : public PumaArm {
  public:
   KinematicArm(RobotModel arm, RobotModel controller, ArmOptions options = {});
-  void step(const Vec3& setpoint, double dt) override;
+  void step(const ToolPose& setpoint, double dt) override;
 
  private:
   void on_reset() override;
@@ -116,7 +122,7 @@ class DynamicArm final : public PumaArm {
  public:
   // Throws std::invalid_argument when the arm model lacks link or drive data.
   DynamicArm(RobotModel arm, RobotModel controller, ArmOptions options = {}, ServoOptions servo = {});
-  void step(const Vec3& setpoint, double dt) override;
+  void step(const ToolPose& setpoint, double dt) override;
   std::vector<std::string> trace_columns() const override;
   void append_trace_values(std::vector<double>& row) const override;
 

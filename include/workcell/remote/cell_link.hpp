@@ -43,6 +43,8 @@ class CellLink final : public plant::RobotPort,
   double quantum() const override { return config_.quantum; }
   double sample_period() const override { return config_.sample_period; }
   double max_increment() const override { return config_.max_increment; }
+  double rotation_quantum() const override { return config_.rotation_quantum; }
+  double max_rotation_increment() const override { return config_.max_rotation_increment; }
   plant::AlterReply alter(const plant::AlterCounts& counts) override;
   bool faulted() const override { return robot_ && robot_->fault; }
   // BeltSensor
@@ -67,9 +69,10 @@ class CellLink final : public plant::RobotPort,
   std::optional<link::CellTruth> truth_;
   std::uint32_t detections_seen_ = 0;
   std::optional<DetectorEvent> detection_;  // on the step of a new detector event
-  plant::AlterCounts pending_{0, 0, 0};
+  plant::AlterCounts pending_;
   std::array<std::int64_t, 3> carry_{0, 0, 0};  // counts the robot has not applied yet
-  plant::AlterCounts last_sent_{0, 0, 0};
+  std::int64_t carry_rotation_ = 0;
+  plant::AlterCounts last_sent_;
   std::uint64_t resent_ = 0;
   std::string refusal_detail_;
   std::uint64_t epoch_ns_ = 0;

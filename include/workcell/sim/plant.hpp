@@ -21,7 +21,9 @@ struct PlantTruth {
   double belt_position = 0.0;  // m
   double belt_speed = 0.0;     // m/s
   Vec3 part_target = Vec3::Zero();
-  Vec3 effector = Vec3::Zero();  // the arm's true tool position
+  Vec3 effector = Vec3::Zero();    // the arm's true tool position
+  double part_theta = 0.0;         // rad, the part's true orientation on the belt
+  double effector_rotation = 0.0;  // rad, the arm's true tool rotation about the base z (Arm::tool_rotation)
 };
 
 // The plant's own words for a refusal or fault, for the summary.

@@ -26,7 +26,9 @@ class SimulatedRobotPort final : public plant::RobotPort {
   SimulatedRobotPort(plant::MotionController& mc, const plant::Arm& arm) : mc_(mc), arm_(arm) {}
   double quantum() const override { return mc_.config().quantum; }
   double sample_period() const override { return mc_.config().sample_period; }
-  double max_increment() const override { return mc_.config().max_speed * mc_.config().sample_period; }
+  double max_increment() const override { return mc_.max_increment(); }
+  double rotation_quantum() const override { return mc_.config().rotation_quantum; }
+  double max_rotation_increment() const override { return mc_.max_rotation_increment(); }
   plant::AlterReply alter(const plant::AlterCounts& counts) override { return mc_.alter(counts); }
   bool faulted() const override { return arm_.fault().has_value(); }
 
@@ -74,8 +76,8 @@ struct CameraView {
   double belt_speed = 0.0;                                    // true belt speed, m/s
   std::int64_t belt_counts = 0;
   Vec3 part_target = Vec3::Zero();  // true target point of the part now
-  double part_theta = 0.0;
-  double time = 0.0;  // s
+  double part_theta = 0.0;          // rad, its true orientation
+  double time = 0.0;                // s
 };
 
 class SimulatedCamera final : public plant::CameraPort {
@@ -101,13 +103,13 @@ class SimulatedCamera final : public plant::CameraPort {
   std::string refusal_detail_;
 };
 
-// The wrist camera over the simulated part: the frame is rendered where the arm's tool really is,
-// turned as the controller commands, with the strobe's recharge time between flashes.
+// The wrist camera over the simulated part: the frame is rendered where the arm's tool really is and
+// turned as it really is, with the strobe's recharge time between flashes.
 class SimulatedWristCamera final : public plant::WristCameraPort {
  public:
   SimulatedWristCamera(const vision::WristCameraConfig& config, const vision::Part& part, const CameraView& view,
                        const plant::Arm& arm, std::uint64_t seed);
-  plant::WristFrame take_frame(double effector_theta) override;
+  plant::WristFrame take_frame() override;
 
  private:
   vision::WristCamera camera_;
