@@ -7,10 +7,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -65,9 +68,10 @@ class Background {
 class CellLink : public CliTest {
  protected:
   // Starts the emulator on a free port; returns "127.0.0.1:PORT" once it listens.
-  std::string serve(const std::string& scenario) {
-    emulator_ = std::make_unique<Background>(
-        std::vector<std::string>{"cell", "serve", scenario, "--listen", "127.0.0.1:0"}, dir_ / "cell.log");
+  std::string serve(const std::string& scenario, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"cell", "serve", scenario, "--listen", "127.0.0.1:0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    emulator_ = std::make_unique<Background>(args, dir_ / "cell.log");
     EXPECT_TRUE(emulator_->started());
     const std::regex listening("listening on (127\\.0\\.0\\.1:[0-9]+)");
     for (int i = 0; i < 500; ++i) {  // 10 s at most for it to start
@@ -119,6 +123,46 @@ void expect_same_synchronisation(const nlohmann::json& a, const nlohmann::json& 
   ASSERT_TRUE(b.is_object()) << b.dump();
   for (const char* k : {"max", "rms", "mean", "peak_to_peak"})
     EXPECT_NEAR(b[k].get<double>(), a[k].get<double>(), 0.1) << k;
+}
+
+// The effector's true rotation at the last synchronisation row of a run's trace.csv, deg.
+double final_effector_rotation_deg(const std::filesystem::path& trace) {
+  std::istringstream lines(slurp(trace));
+  std::string line;
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::istringstream in(text);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  std::getline(lines, line);
+  const auto header = split(line);
+  const auto column =
+      static_cast<std::size_t>(std::find(header.begin(), header.end(), "effector_rotation_deg") - header.begin());
+  double last = NAN;
+  while (std::getline(lines, line)) {
+    const auto cells = split(line);
+    if (column < cells.size() && cells[1] == "synchronise") last = std::stod(cells[column]);
+  }
+  return last;
+}
+
+TEST_F(CellLink, AnEffectorTurnedToThePartTurnsOverTheLinkAsInTheSimulator) {
+  const auto k100 = WORKCELL_SOURCE_DIR "/scenarios/thesis-cell-100.toml";
+  const std::vector<std::string> turned{"--set", "path.orient_effector=true", "--set", "workpiece.theta_deg=30"};
+  const auto sim =
+      run(std::string("simulate ") + k100 + " --set path.orient_effector=true --set workpiece.theta_deg=30" +
+          " --quiet --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const auto cell = serve(k100, turned);
+  auto ctl = controller(k100, cell, turned);
+  ASSERT_EQ(ctl->wait(), 0) << ctl->output() << slurp(dir_ / "run/summary.json");
+  EXPECT_EQ(emulator_->wait(), 0) << emulator_->output();
+  expect_same_synchronisation(json(dir_ / "sim/summary.json")["sync_error_mm"],
+                              json(dir_ / "run/summary.json")["sync_error_mm"]);
+  // The PUMA's tool turned to the part over the link, as in the simulator.
+  EXPECT_NEAR(final_effector_rotation_deg(dir_ / "sim/trace.csv"), 30.0, 0.01);
+  EXPECT_NEAR(final_effector_rotation_deg(dir_ / "run/trace.csv"), 30.0, 0.01);
 }
 
 TEST_F(CellLink, TheFeedbackTaskInAThirdProcessOverDdsSynchronisesAsTheSimulatorDoes) {
