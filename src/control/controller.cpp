@@ -57,8 +57,10 @@ std::vector<config::Issue> ControllerConfig::validate() const {
   c.require(all_finite(cycle.waiting_position), "supervisor.waiting_x_mm", "must be finite");
   c.positive(cycle.return_move.speed, "robot.return_speed_mm_s", mm);
   c.positive(cycle.return_move.acceleration, "robot.return_acceleration_mm_s2", mm);
-  c.require(cycle.speed_window >= 1 && cycle.speed_window <= CycleConfig::kMaxSpeedWindow,
-            "controller.speed_window_samples", fmt::format("must be 1 to {}", CycleConfig::kMaxSpeedWindow));
+  c.require(cycle.belt.window >= 1 && cycle.belt.window <= BeltEstimatorConfig::kMaxWindow,
+            "controller.speed_window_samples", fmt::format("must be 1 to {}", BeltEstimatorConfig::kMaxWindow));
+  c.positive(cycle.belt.speed_noise, "controller.belt_speed_noise_mm_s", mm);
+  c.non_negative(cycle.belt.count_noise, "controller.belt_count_noise_mm", mm);
   if (cycle.orient_effector) c.positive(cycle.rotation_speed, "path.rotation_speed_deg_s", units::deg);
   c.positive(vision.frame_length, "camera.frame_length_mm", mm);
   c.non_negative(vision.transfer_overhead, "camera.transfer_overhead_ms", ms);

@@ -34,7 +34,8 @@ CycleTask::CycleTask(const CycleConfig& config, std::unique_ptr<planning::PathMo
       vision_(vision),
       streamer_(robot, config.home),
       return_move_(config.return_move, timing.sample_period),
-      waiting_move_(config.return_move, timing.sample_period) {}
+      waiting_move_(config.return_move, timing.sample_period),
+      belt_speed_(config.belt) {}
 
 Vec3 CycleTask::rest_position() const {
   return config_.scheme == ControlScheme::wait_at_limit ? config_.waiting_position : config_.home;
@@ -51,22 +52,6 @@ double CycleTask::turn(const std::optional<TargetOffset>& offset) const {
   // Within the port's limit as well as the controller's own speed, so the streamer never clips it.
   const double step = std::min(config_.rotation_speed * timing_.sample_period, robot_.max_rotation_increment());
   return std::clamp(goal - streamer_.desired_rotation(), -step, step);
-}
-
-double CycleTask::measure_belt_speed(std::int64_t counts, double now) {
-  const std::size_t capacity = static_cast<std::size_t>(config_.speed_window) + 1;
-  if (history_size_ < capacity) {
-    history_[(history_start_ + history_size_++) % capacity] = {counts, now};
-  } else {
-    history_[history_start_] = {counts, now};
-    history_start_ = (history_start_ + 1) % capacity;
-  }
-  if (history_size_ < 2) return 0.0;
-  const Reading& oldest = history_[history_start_];
-  const Reading& newest = history_[(history_start_ + history_size_ - 1) % capacity];
-  const double elapsed = newest.time - oldest.time;
-  if (!(elapsed > 0.0)) return 0.0;
-  return static_cast<double>(newest.counts - oldest.counts) * belt_.resolution() / elapsed;
 }
 
 void CycleTask::finish_with(CyclePhase phase, double now) {
@@ -137,7 +122,8 @@ void CycleTask::step(const Release& release) {
   const double now = release.actual;
   k_ = release.index;
   const std::int64_t counts = belt_.counts();
-  const double belt_speed = measure_belt_speed(counts, now);
+  const BeltEstimate belt = belt_speed_.update(counts, belt_.resolution(), now);
+  const double belt_speed = belt.speed;
 
   if (const auto r = vision_.fresh()) {
     const auto& rep = r->value;
@@ -208,7 +194,8 @@ void CycleTask::step(const Release& release) {
   if (result.problem && !events_.fault) events_.fault = *result.problem;
   if (robot_.faulted() && !events_.fault) events_.fault = Reason{Reason::Code::robot_fault};
   events_.clipped_samples = streamer_.clipped_samples();
-  status_.publish(CycleStatus{phase_, streamer_.desired(), part, belt_speed, streamer_.desired_rotation()}, now);
+  status_.publish(
+      CycleStatus{phase_, streamer_.desired(), part, belt_speed, streamer_.desired_rotation(), belt.innovation}, now);
 }
 
 }  // namespace workcell::control

@@ -114,6 +114,7 @@ workcell_dds_CycleStatusMsg to_message(const control::Stamped<control::CycleStat
   m.has_part = s.value.part.has_value();
   if (s.value.part) m.part = to_message(*s.value.part);
   m.belt_speed = s.value.belt_speed;
+  m.belt_innovation = s.value.belt_innovation;
   return m;
 }
 
@@ -128,6 +129,7 @@ bool from_message(const workcell_dds_CycleStatusMsg& m, control::Stamped<control
   out.value.part.reset();
   if (m.has_part) out.value.part = from_message(m.part);
   out.value.belt_speed = m.belt_speed;
+  out.value.belt_innovation = m.belt_innovation;
   return true;
 }
 

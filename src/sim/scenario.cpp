@@ -183,8 +183,15 @@ void read_timing(config::Table& root, Scenario& s) {
         t->fail("total_delay_ms", fmt::format("must equal sample_period_ms + preparatory_delay_ms = {:.2f} ms (4.2)",
                                               c.total_delay / ms));
     }
-    s.controller.cycle.speed_window =
-        static_cast<int>(t->integer_or("speed_window_samples", 1, 1, control::CycleConfig::kMaxSpeedWindow));
+    auto& belt = s.controller.cycle.belt;
+    belt.window =
+        static_cast<int>(t->integer_or("speed_window_samples", 1, 1, control::BeltEstimatorConfig::kMaxWindow));
+    belt.method = t->choice_or("belt_estimator", "window", {"window", "kalman"}) == "kalman"
+                      ? control::BeltEstimatorConfig::Method::kalman
+                      : control::BeltEstimatorConfig::Method::window;
+    belt.speed_noise =
+        t->number_or("belt_speed_noise_mm_s", 3, Range::between(0, 1e4).with_lo_open(), "mm/s per √s") * mm;
+    belt.count_noise = t->number_or("belt_count_noise_mm", 0, Range::between(0, 100), "mm") * mm;
   } else {
     c.total_delay = c.sample_period + c.preparatory_delay;
   }

@@ -86,6 +86,10 @@ void judge_completed_cycle(const Scenario& s, Summary& sum) {
   if (sum.clipped_samples > 0 && sum.status == "ok") sum.status = "degraded";  // the reason says why, below
 }
 
+bool kalman_belt(const Scenario& s) {
+  return s.controller.cycle.belt.method == control::BeltEstimatorConfig::Method::kalman;
+}
+
 std::string reason_text(const control::Reason& r, const PlantDetails& details) {
   if (r.code == control::Reason::Code::vision) return control::describe(r, details.vision_refusal);
   if (r.code == control::Reason::Code::robot_fault) return control::describe(r, details.robot_fault);
@@ -105,6 +109,7 @@ Recorder::Recorder(const Scenario& s, const control::Controller& controller, std
     trace.columns.insert(trace.columns.end(), {"workpiece_theta_deg", "command_rotation_deg", "effector_rotation_deg"});
   if (controller.feedback_results())
     trace.columns.insert(trace.columns.end(), {"measured_x_mm", "feedback_error_mm", "feedback_output_mm"});
+  if (kalman_belt(s)) trace.columns.push_back("belt_innovation_mm");
   for (auto& c : arm_columns) trace.columns.push_back(std::move(c));
   result_.scenario = s;
 }
@@ -201,6 +206,7 @@ bool Recorder::sample(double t, const PlantTruth& truth, std::span<const double>
     row.values.push_back(f && f->value.active ? f->value.error * 1e3 : 0.0);
     row.values.push_back(f && f->value.active ? f->value.output * 1e3 : 0.0);
   }
+  if (kalman_belt(scenario_)) row.values.push_back(status.belt_innovation * 1e3);
   row.values.insert(row.values.end(), arm_values.begin(), arm_values.end());
   keep(std::move(row));
   if (registers) {

@@ -96,7 +96,7 @@ TEST(PeriodicPath, NoAllocationWithFakePorts) {
 
   control::ControllerConfig config;
   config.cycle.home = Vec3(0.21, 0.42, -0.05);
-  config.cycle.speed_window = 4;
+  config.cycle.belt.window = 4;
   control::FeedbackConfig f;
   f.gains = {0.6, 0.4, 0.0};
   f.limits.max_output = 0.02;

@@ -113,7 +113,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "feedback.enabled"},
         BadField{"feedback_without_model", [](auto& c) { c.feedback_model.reset(); }, "feedback.model"},
         BadField{"total_delay_mismatch", [](auto& c) { c.timing.total_delay = 0.2; }, "controller.total_delay_ms"},
-        BadField{"speed_window_zero", [](auto& c) { c.cycle.speed_window = 0; }, "controller.speed_window_samples"},
+        BadField{"speed_window_zero", [](auto& c) { c.cycle.belt.window = 0; }, "controller.speed_window_samples"},
         BadField{"feedback_period_zero", [](auto& c) { c.feedback->sample_period = 0.0; },
                  "feedback.sample_period_ms"}),
     [](const ::testing::TestParamInfo<BadField>& p) { return std::string(p.param.what); });

@@ -227,7 +227,7 @@ TEST_P(BeltSpeed, MeasuredOverTheActualReleaseTimes) {
   // Releases start late by 0 … 9 counts' time (0.8 ms each); the belt is where it is at the actual
   // time. Over the actual times the speed is exactly v_c; over the scheduled ones it is not.
   auto config = Rig::config();
-  config.speed_window = GetParam();
+  config.belt.window = GetParam();
   Rig rig(config);
   const std::vector<int> jitter = {0, 5, 1, 7, 2, 9, 3, 0, 6, 4, 8, 1, 1, 9, 0};
   std::vector<std::int64_t> counts;
@@ -242,7 +242,7 @@ TEST_P(BeltSpeed, MeasuredOverTheActualReleaseTimes) {
     }
     EXPECT_NEAR(v, kBeltSpeed, 1e-9) << "release " << i;
     // The same counts over the scheduled times.
-    const std::size_t from = i >= static_cast<std::size_t>(config.speed_window) ? i - config.speed_window : 0;
+    const std::size_t from = i >= static_cast<std::size_t>(config.belt.window) ? i - config.belt.window : 0;
     const double v_scheduled =
         static_cast<double>(counts[i] - counts[from]) * rig.belt.resolution() / (static_cast<double>(i - from) * kTauS);
     if (std::abs(v_scheduled - kBeltSpeed) > 1e-3) scheduled_would_differ = true;

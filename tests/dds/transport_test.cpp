@@ -145,6 +145,7 @@ TEST(DdsTransport, CarriesCycleStatusThroughAChannel) {
   status.phase = control::CyclePhase::synchronise;
   status.command = Vec3(0.3, 0.1, -0.2);
   status.command_rotation = 0.35;
+  status.belt_innovation = -2e-5;
   status.part = Vec3(0.25, 0.1, -0.2);
   status.belt_speed = 0.1;
   sent.publish(status, 0.5);
@@ -155,6 +156,7 @@ TEST(DdsTransport, CarriesCycleStatusThroughAChannel) {
   EXPECT_EQ(latest->value.phase, control::CyclePhase::synchronise);
   EXPECT_EQ(latest->value.command, Vec3(0.3, 0.1, -0.2));
   EXPECT_EQ(latest->value.command_rotation, 0.35);
+  EXPECT_EQ(latest->value.belt_innovation, -2e-5);
   ASSERT_TRUE(latest->value.part);
   EXPECT_EQ(*latest->value.part, Vec3(0.25, 0.1, -0.2));
   EXPECT_EQ(latest->value.belt_speed, 0.1);

@@ -11,6 +11,7 @@
 #include "support/paths.hpp"
 #include "test_scenarios.hpp"
 #include "workcell/config/reader.hpp"
+#include "workcell/sim/simulation.hpp"
 
 using namespace workcell::sim;
 using ::testing::HasSubstr;
@@ -116,6 +117,33 @@ TEST(Scenario, OverridesUseTheScenarioKeys) {
   } catch (const workcell::config::Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("--set conveyor.speed_mm_s: expected a number"));
   }
+}
+
+TEST(Scenario, TheBeltEstimatorIsAChoiceAndTheKalmanFilterTracesItsInnovation) {
+  const auto path = test_support::scenario_path("thesis-cell-feedback");
+  try {
+    load_scenario(path, {"controller.belt_estimator=median"});
+    FAIL() << "accepted an unknown estimator";
+  } catch (const workcell::config::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set controller.belt_estimator"));
+    EXPECT_THAT(e.what(), HasSubstr("kalman"));
+  }
+  const auto s = load_scenario(path, {"controller.belt_estimator=kalman", "controller.belt_speed_noise_mm_s=5"});
+  EXPECT_EQ(s.controller.cycle.belt.method, workcell::control::BeltEstimatorConfig::Method::kalman);
+  EXPECT_DOUBLE_EQ(s.controller.cycle.belt.speed_noise, 0.005);
+  const auto run = simulate(s);
+  const auto& columns = run.trace.columns;
+  const auto at = std::find(columns.begin(), columns.end(), "belt_innovation_mm");
+  ASSERT_NE(at, columns.end());
+  // On this 0.1 mm encoder the innovations stay within two counts once the filter has started
+  // (measured: 0.13 mm at most).
+  const auto i = static_cast<std::size_t>(at - columns.begin());
+  double largest = 0;
+  for (std::size_t r = 10; r < run.trace.rows.size(); ++r)
+    largest = std::max(largest, std::abs(run.trace.rows[r].values[i]));
+  EXPECT_GT(largest, 0.0);
+  EXPECT_LT(largest, 0.2);
+  EXPECT_EQ(run.summary.status, "ok");
 }
 
 // Issue 15: values a real cell cannot have are refused at their key's line, with the range or

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "workcell/control/belt_estimator.hpp"
 #include "workcell/control/channel.hpp"
 #include "workcell/control/command_streamer.hpp"
 #include "workcell/control/feedback_sample.hpp"
@@ -44,8 +45,7 @@ struct CycleConfig {
   Vec3 waiting_position = Vec3::Zero();  // schemes 2 and 3
   Envelope envelope;
   planning::MoveLimits return_move;
-  int speed_window = 1;  // samples over which v_c[k] is measured from the encoder (1 … kMaxSpeedWindow)
-  static constexpr int kMaxSpeedWindow = 100;
+  BeltEstimatorConfig belt;  // how v_c[k] is measured from the encoder
   // Turn the effector to the part's orientation θ while tracking it (the thesis synchronises "with
   // the robot rotated to the part's orientation", I.5), and back to the home rotation on return, at
   // rotation_speed. Off: the rotation count is always zero.
@@ -60,6 +60,7 @@ struct CycleStatus {
   std::optional<Vec3> part;       // p_w[k] when the part is known
   double belt_speed = 0.0;        // v_c[k] as measured
   double command_rotation = 0.0;  // rad, the effector's rotation after this sample's increment
+  double belt_innovation = 0.0;   // m, the belt estimator's (kalman; 0 otherwise)
 };
 
 // Where the path task's target lies from the part's position p_w (the drift task's aiming pose and
@@ -103,7 +104,6 @@ class CycleTask final : public Task {
   void attach_target_offset(const Channel<TargetOffset>& offset) { target_offset_.emplace(offset); }
 
  private:
-  double measure_belt_speed(std::int64_t counts, double now);
   Vec3 track(double now, const Vec3& part, double belt_speed);
   Vec3 rest_position() const;  // where the robot goes back to after the cycle
   // This sample's change of the effector's rotation: toward θ (plus the target offset's) while
@@ -124,13 +124,7 @@ class CycleTask final : public Task {
   CycleEvents events_;
   CyclePhase phase_ = CyclePhase::idle;
   std::optional<Observation> observation_;
-  // The last speed_window + 1 encoder readings and their times, oldest first from history_start_.
-  struct Reading {
-    std::int64_t counts = 0;
-    double time = 0.0;
-  };
-  std::array<Reading, CycleConfig::kMaxSpeedWindow + 1> history_{};
-  std::size_t history_size_ = 0, history_start_ = 0;
+  BeltEstimator belt_speed_;
   std::optional<Reader<FeedbackSample>> feedback_;
   std::optional<Reader<TargetOffset>> target_offset_;
   std::int64_t k_ = 0;  // this release's index

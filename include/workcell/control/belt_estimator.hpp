@@ -1,0 +1,59 @@
+#pragma once
+// The belt's speed v_c[k] from the encoder's counts and their times, as every path model needs it.
+// `window`: the thesis's measure, the counts over the last N samples divided by their time (4.3);
+// each reading's quantisation shows in it as noise of ±resolution/(N·τs). `kalman`: a Kalman filter
+// on position and speed, the speed a random walk (the drive regulates it, but to a setpoint the
+// controller does not know) and each reading the true position quantised (variance resolution²/12
+// plus the encoder's own noise): it averages the quantisation out while it follows the drive's
+// slow wander, and it exposes its innovation (the reading less its prediction) for the trace.
+// Every update is a few dozen flops, without allocation.
+#include <array>
+#include <cstdint>
+
+namespace workcell::control {
+
+struct BeltEstimatorConfig {
+  enum class Method { window, kalman };
+  Method method = Method::window;
+  int window = 1;  // samples (window)
+  static constexpr int kMaxWindow = 100;
+  // kalman: how fast the belt's speed wanders, the random walk's intensity in m/s per √s, and the
+  // encoder's noise beyond its quantisation (1σ, m).
+  // 3 mm/s per √s suits a drive regulating to about 1 % with a 0.5 s correlation time.
+  double speed_noise = 0.003;
+  double count_noise = 0.0;
+};
+
+struct BeltEstimate {
+  double speed = 0.0;       // m/s; 0 before two readings
+  double innovation = 0.0;  // m, the last reading less its prediction (kalman; 0 for window)
+};
+
+class BeltEstimator {
+ public:
+  explicit BeltEstimator(const BeltEstimatorConfig& config) : config_(config) {}
+  // A reading: `counts` of `resolution` m each at `time` s (times increase).
+  BeltEstimate update(std::int64_t counts, double resolution, double time);
+  const BeltEstimate& latest() const { return latest_; }
+
+ private:
+  BeltEstimate window(std::int64_t counts, double resolution, double time);
+  BeltEstimate kalman(std::int64_t counts, double resolution, double time);
+
+  BeltEstimatorConfig config_;
+  BeltEstimate latest_;
+  // window: the last window + 1 readings, oldest first from start_.
+  struct Reading {
+    std::int64_t counts = 0;
+    double time = 0.0;
+  };
+  std::array<Reading, BeltEstimatorConfig::kMaxWindow + 1> history_{};
+  std::size_t size_ = 0, start_ = 0;
+  // kalman: the state (position m, speed m/s), its covariance and the last reading's time.
+  bool started_ = false;
+  double position_ = 0.0, speed_ = 0.0;
+  double p00_ = 0.0, p01_ = 0.0, p11_ = 0.0;
+  double time_ = 0.0;
+};
+
+}  // namespace workcell::control
