@@ -1,3 +1,5 @@
+# PNG input (image.cpp) through libpng alone: OpenCV's codecs loaded GDAL and its kin into the program.
+find_package(PNG REQUIRED)
 workcell_module(vision
   SOURCES
     camera.cpp
@@ -13,4 +15,4 @@ workcell_module(vision
     wrist_camera.cpp
     drift.cpp
   DEPENDS workcell_config workcell_geometry Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
-    opencv_imgcodecs opencv_core)
+    PNG::PNG)

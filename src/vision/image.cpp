@@ -1,14 +1,17 @@
 #include "workcell/vision/image.hpp"
 
 #include <fmt/core.h>
+#include <png.h>
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
+#include <csetjmp>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string_view>
 
@@ -115,6 +118,59 @@ GreyImage read_pgm(const std::filesystem::path& file, std::istream& in, bool pla
   return g;
 }
 
+// What decode_png fills: trivially destructible, since libpng's errors longjmp over its frame.
+struct PngRead {
+  std::uint8_t** rows;  // height rows of width bytes, the size of the IHDR checked
+  int width;
+  int height;
+  char error[160];
+};
+
+void png_failed(png_structp png, png_const_charp message) {
+  auto* read = static_cast<PngRead*>(png_get_error_ptr(png));
+  std::snprintf(read->error, sizeof read->error, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void png_warned(png_structp, png_const_charp) {}  // an odd ancillary chunk is no reason to print
+
+// The 8-bit grey image OpenCV's imread(IMREAD_GRAYSCALE) gave before, by the same libpng
+// transforms: 16 bits stripped to 8, alpha dropped, palettes and 1, 2, 4-bit grey expanded, colour
+// weighted 0.299 R + 0.587 G + 0.114 B. Only C objects live here, for the longjmp.
+bool decode_png(const char* path, PngRead& read) {
+  std::FILE* const in = std::fopen(path, "rb");
+  if (in == nullptr) {
+    std::snprintf(read.error, sizeof read.error, "%s", std::strerror(errno));
+    return false;
+  }
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &read, png_failed, png_warned);
+  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  bool ok = false;
+  if (info == nullptr) {
+    std::snprintf(read.error, sizeof read.error, "out of memory");
+  } else if (setjmp(png_jmpbuf(png)) == 0) {
+    png_init_io(png, in);
+    png_read_info(png, info);
+    const int colour = png_get_color_type(png, info), depth = png_get_bit_depth(png, info);
+    if (depth == 16) png_set_strip_16(png);
+    png_set_strip_alpha(png);
+    if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+    if ((colour & PNG_COLOR_MASK_COLOR) == 0 && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+    if ((colour & PNG_COLOR_MASK_COLOR) != 0) png_set_rgb_to_gray(png, 1, 0.299, 0.587);
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    if (png_get_channels(png, info) != 1 || png_get_rowbytes(png, info) != static_cast<png_size_t>(read.width) ||
+        png_get_image_height(png, info) != static_cast<png_uint_32>(read.height))
+      png_error(png, "unexpected pixel layout after conversion to 8-bit grey");
+    png_read_image(png, read.rows);
+    png_read_end(png, nullptr);
+    ok = true;
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  std::fclose(in);
+  return ok;
+}
+
 }  // namespace
 
 GreyImage read_grey_image(const std::filesystem::path& file) {
@@ -137,19 +193,14 @@ GreyImage read_grey_image(const std::filesystem::path& file) {
            magic[at + 3];
   };
   check_size(file, be32(16), be32(20));
-  cv::Mat m;
-  try {
-    m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    refuse(file, fmt::format("not a readable PNG image ({})", e.what()));
-  }
-  if (m.empty()) refuse(file, "not a readable PGM or PNG image");
   GreyImage g;
-  g.width = m.cols;
-  g.height = m.rows;
-  g.pixels.resize(static_cast<std::size_t>(m.cols) * static_cast<std::size_t>(m.rows));
-  for (int y = 0; y < m.rows; ++y)
-    for (int x = 0; x < m.cols; ++x) g.pixels[static_cast<std::size_t>(y) * m.cols + x] = m.at<std::uint8_t>(y, x);
+  g.width = static_cast<int>(be32(16));
+  g.height = static_cast<int>(be32(20));
+  g.pixels.resize(static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height));
+  std::vector<std::uint8_t*> rows(static_cast<std::size_t>(g.height));
+  for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = g.pixels.data() + y * static_cast<std::size_t>(g.width);
+  PngRead read{rows.data(), g.width, g.height, {}};
+  if (!decode_png(file.c_str(), read)) refuse(file, fmt::format("not a readable PNG image ({})", read.error));
   return g;
 }
 

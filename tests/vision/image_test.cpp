@@ -1,6 +1,10 @@
 // Bit-packed binary images, reading PGM and PNG, thresholding, writing PGM.
 #include <gtest/gtest.h>
 
+#include <png.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -60,6 +64,73 @@ TEST(Image, GreyPngWithThresholdAndPolarity) {
   EXPECT_FALSE(dark.get(7, 6));
   const BinaryImage bright = threshold(grey, 128, true);
   EXPECT_EQ(bright.count(0, 10), 120 - 2);
+  std::filesystem::remove(file);
+}
+
+// A PNG of any colour type, depth and interlacing, its samples from a fixed sequence; palettes have
+// 2^depth colours. With `transparency`, a tRNS chunk: the first palette entries, or one grey or
+// colour (types with an alpha channel have none). libpng's own error handling
+// (an abort) is enough for a test's writer.
+void write_png(const std::filesystem::path& file, int colour, int depth, bool interlaced, bool transparency) {
+  constexpr int kWidth = 37, kHeight = 11;
+  std::FILE* out = std::fopen(file.c_str(), "wb");
+  ASSERT_NE(out, nullptr);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, out);
+  png_set_IHDR(png, info, kWidth, kHeight, depth, colour, interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  std::uint32_t state = 12345;
+  const auto next = [&] { return static_cast<png_byte>((state = state * 1664525u + 1013904223u) >> 24); };
+  std::vector<png_color> palette(std::size_t{1} << depth);
+  std::vector<png_byte> alpha(std::min<std::size_t>(4, palette.size()));
+  png_color_16 key{0, 1, 1, 1, 1};  // the transparent grey or colour
+  if (colour == PNG_COLOR_TYPE_PALETTE) {
+    for (auto& c : palette) c = {next(), next(), next()};
+    png_set_PLTE(png, info, palette.data(), static_cast<int>(palette.size()));
+    for (auto& a : alpha) a = next();
+    if (transparency) png_set_tRNS(png, info, alpha.data(), static_cast<int>(alpha.size()), nullptr);
+  } else if (transparency && (colour & PNG_COLOR_MASK_ALPHA) == 0) {
+    png_set_tRNS(png, info, nullptr, 1, &key);
+  }
+  png_write_info(png, info);
+  std::vector<png_byte> image(png_get_rowbytes(png, info) * kHeight);
+  for (auto& b : image) b = next();
+  std::vector<png_bytep> rows(kHeight);
+  for (int y = 0; y < kHeight; ++y) rows[y] = image.data() + y * png_get_rowbytes(png, info);
+  png_write_image(png, rows.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(out);
+}
+
+// The PNG reader gives what OpenCV's imread(IMREAD_GRAYSCALE), which it replaced, gives: every
+// colour type and depth, interlaced or not, with and without transparency.
+TEST(Image, PngReadsAsOpenCvDid) {
+  struct Kind {
+    int colour;
+    std::vector<int> depths;
+  };
+  const std::vector<Kind> kinds{{PNG_COLOR_TYPE_GRAY, {1, 2, 4, 8, 16}},
+                                {PNG_COLOR_TYPE_GRAY_ALPHA, {8, 16}},
+                                {PNG_COLOR_TYPE_RGB, {8, 16}},
+                                {PNG_COLOR_TYPE_RGB_ALPHA, {8, 16}},
+                                {PNG_COLOR_TYPE_PALETTE, {1, 2, 4, 8}}};
+  const auto file = temp("kinds.png");
+  for (const auto& kind : kinds)
+    for (int depth : kind.depths)
+      for (bool interlaced : {false, true})
+        for (bool transparency : {false, true}) {
+          SCOPED_TRACE(testing::Message() << "colour type " << kind.colour << ", " << depth << " bits"
+                                          << (interlaced ? ", interlaced" : "") << (transparency ? ", tRNS" : ""));
+          write_png(file, kind.colour, depth, interlaced, transparency);
+          const cv::Mat oracle = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+          ASSERT_FALSE(oracle.empty());
+          const GreyImage grey = read_grey_image(file);
+          ASSERT_EQ(grey.width, oracle.cols);
+          ASSERT_EQ(grey.height, oracle.rows);
+          EXPECT_EQ(grey.pixels, std::vector<std::uint8_t>(oracle.datastart, oracle.dataend));
+        }
   std::filesystem::remove(file);
 }
 
