@@ -11,7 +11,8 @@ endif()
 
 option(WORKCELL_WERROR "Treat compiler warnings as errors" OFF)
 option(WORKCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(WORKCELL_BENCHMARKS "Build the benchmarks" ON)
+option(WORKCELL_TESTS "Build the tests (GoogleTest; KDL and OpenCV as oracles)" ON)
+option(WORKCELL_BENCHMARKS "Build the benchmarks (Google Benchmark; KDL and OpenCV as peers)" ON)
 option(WORKCELL_FUZZ "Build the fuzzers of the link decoder and the scenario reader (clang only) (scripts/fuzz)" OFF)
 
 include(cmake/Warnings.cmake)
@@ -21,11 +22,16 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(orocos_kdl REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # SHA-256 of the scenario in run.json (libcrypto's EVP).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# What only the tests and benchmarks use: the program and the libraries build without any of it.
+if(WORKCELL_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(WORKCELL_TESTS OR WORKCELL_BENCHMARKS)
+  find_package(orocos_kdl REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+endif()
 if(WORKCELL_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
@@ -41,16 +47,15 @@ endif()
 add_subdirectory(src)
 add_subdirectory(apps/workcell)
 
-enable_testing()
-add_subdirectory(tests)
+if(WORKCELL_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
 if(WORKCELL_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The data directory (robots/, data/) is found at run time (include/workcell/config/data_directory.hpp).
-# Installed: bin/workcell finds it in ../share/workcell.
-install(TARGETS workcell RUNTIME DESTINATION bin)
-install(DIRECTORY robots data scenarios DESTINATION share/workcell)
+include(cmake/Install.cmake)
 
 # In the build tree: every executable has a file beside it naming this source tree, its last resort.
 function(workcell_mark_build_tree directory)

@@ -11,4 +11,7 @@ workcell_bench(bench_vision SOURCES vision_bench.cpp DEPENDS workcell_vision ${O
 target_compile_definitions(bench_cycle PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 workcell_bench(bench_path SOURCES path_bench.cpp DEPENDS workcell_planning)
 workcell_bench(bench_runtime SOURCES runtime_bench.cpp DEPENDS workcell_runtime)
-workcell_bench(bench_dds SOURCES dds_bench.cpp DEPENDS workcell_dds_peer)
+# Its peer process is the tests' (tests/dds).
+if(WORKCELL_TESTS)
+  workcell_bench(bench_dds SOURCES dds_bench.cpp DEPENDS workcell_dds_peer)
+endif()

@@ -12,13 +12,30 @@ if(WORKCELL_SANITIZE)
   target_link_options(workcell_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# workcell_module(NAME SOURCES... DEPENDS libs...) defines the library workcell_NAME
-# from src/NAME, with the public headers in include/workcell/NAME.
+# workcell_library(TARGET NAME): TARGET is installed and exported as workcell::NAME (cmake/Install.cmake),
+# under the same name in this build, and listed in link order for workcell.pc.
+function(workcell_library target name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  add_library(workcell::${name} ALIAS ${target})
+  set_property(GLOBAL APPEND PROPERTY WORKCELL_LIBRARIES ${target})
+endfunction()
+
+# workcell_module(NAME [SOURCES...] DEPENDS libs...) defines the library workcell_NAME (header-only
+# without sources) from src/NAME, with the public headers in include/workcell/NAME. The warning
+# options stay in this build: a consumer of the installed library compiles with its own.
 function(workcell_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
-  add_library(workcell_${name} STATIC ${ARG_SOURCES})
-  target_include_directories(workcell_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(workcell_${name} PUBLIC workcell_options ${ARG_DEPENDS})
+  set(scope PUBLIC)
+  if(ARG_SOURCES)
+    add_library(workcell_${name} STATIC ${ARG_SOURCES})
+  else()
+    add_library(workcell_${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(workcell_${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(workcell_${name} ${scope} $<BUILD_INTERFACE:workcell_options> ${ARG_DEPENDS})
+  target_compile_features(workcell_${name} ${scope} cxx_std_20)  # the headers' language, for consumers
+  workcell_library(workcell_${name} ${name})
 endfunction()
 
 # workcell_test(NAME SOURCES... DEPENDS libs...) defines a GoogleTest executable registered with CTest.

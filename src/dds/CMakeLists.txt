@@ -7,8 +7,11 @@ find_package(CycloneDDS 0.10 REQUIRED GLOBAL)
 enable_language(C)
 idlc_generate(TARGET workcell_dds_idl FILES workcell_messages.idl)
 add_library(workcell_dds_messages STATIC ${CMAKE_CURRENT_BINARY_DIR}/workcell_messages.c)
-target_include_directories(workcell_dds_messages SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(workcell_dds_messages SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(workcell_dds_messages PUBLIC CycloneDDS::ddsc)
+workcell_library(workcell_dds_messages dds_messages)
+# Installed beside dds/messages.hpp, which includes it by a quoted name.
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/workcell_messages.h DESTINATION include/workcell/dds)
 
 workcell_module(dds SOURCES participant.cpp qos.cpp messages.cpp endpoint.cpp
   DEPENDS workcell_control workcell_dds_messages fmt::fmt)

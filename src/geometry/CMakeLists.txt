@@ -1,3 +1,1 @@
-add_library(workcell_geometry INTERFACE)
-target_include_directories(workcell_geometry INTERFACE ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(workcell_geometry INTERFACE workcell_options Eigen3::Eigen)
+workcell_module(geometry DEPENDS Eigen3::Eigen)
