@@ -78,7 +78,7 @@ ParameterTable::Match ParameterTable::match(const RectangleParameters& measured,
 // ---- (b) contour fitting ----
 
 ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
-    : part_(&part), cell_mm_(cell_mm), band_mm_(band_mm) {
+    : part_(&part), cell_mm_(cell_mm), per_cell_(1 / cell_mm), band_mm_(band_mm) {
   Vec2 lo = Vec2::Constant(INFINITY);
   Vec2 hi = Vec2::Constant(-INFINITY);
   for (const auto& s : part.boundary()) {
@@ -138,27 +138,6 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
   }
 }
 
-double ContourModel::distance(const Vec2& p, Vec2& gradient) const {
-  const double fx = (p.x() - origin_.x()) / cell_mm_;
-  const double fy = (p.y() - origin_.y()) / cell_mm_;
-  if (!(fx >= 0 && fy >= 0 && fx < nx_ - 1 && fy < ny_ - 1)) {
-    // Far outside the grid: outside the material, away from the centroid.
-    const double n = p.norm();
-    gradient = n > 0 ? Vec2(p / n) : Vec2(1, 0);
-    return band_mm_;
-  }
-  const int i = static_cast<int>(fx);
-  const int j = static_cast<int>(fy);
-  const double tx = fx - i;
-  const double ty = fy - j;
-  const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
-  const double d00 = d_[k], d10 = d_[k + 1], d01 = d_[k + nx_], d11 = d_[k + nx_ + 1];
-  const Vec2 g(((d10 - d00) * (1 - ty) + (d11 - d01) * ty), ((d01 - d00) * (1 - tx) + (d11 - d10) * tx));
-  const double gn = g.norm();
-  gradient = gn > 1e-12 ? Vec2(g / gn) : Vec2(1, 0);
-  return (d00 * (1 - tx) + d10 * tx) * (1 - ty) + (d01 * (1 - tx) + d11 * tx) * ty;
-}
-
 namespace {
 
 struct Residual {
@@ -166,6 +145,9 @@ struct Residual {
   double inv;   // 1 / (its standard error along the sampling line, projected on the normal)
   Vec2 normal;  // outward normal in the image
 };
+
+// Samples of a coarse hypothesis scored between tests of its bound.
+constexpr std::size_t kBoundSamples = 8;
 
 class Fitter {
  public:
@@ -199,20 +181,37 @@ class Fitter {
     return {dist, 1.0 / (along * (f.along_row ? sigma_row_ : sigma_column_)), n};
   }
 
-  double score(double theta, const Vec2& t, std::size_t stride, double* inliers = nullptr) const {
-    const Pose pose(theta, t);
-    const double clip2 = options_.clip * options_.clip;
+  // A running sum of truncated squared residuals over every stride-th sample.
+  struct Tally {
     double sum = 0;
     std::size_t n = 0, in = 0;
-    for (std::size_t i = 0; i < samples_.size(); i += stride, ++n) {
-      const Residual r = residual(samples_[i], pose);
+    std::size_t next = 0;  // index of the next sample to add
+  };
+
+  // Adds the samples from tally.next up to (not including) end.
+  void accumulate(const Pose& pose, std::size_t stride, std::size_t end, Tally& tally) const {
+    const double clip2 = options_.clip * options_.clip;
+    end = std::min(end, samples_.size());
+    for (; tally.next < end; tally.next += stride, ++tally.n) {
+      const Residual r = residual(samples_[tally.next], pose);
       const double z2 = r.d * r.d * r.inv * r.inv;
-      if (z2 < clip2) ++in;
-      sum += std::min(z2, clip2);
+      if (z2 < clip2) ++tally.in;
+      tally.sum += std::min(z2, clip2);
     }
-    if (inliers) *inliers = n ? static_cast<double>(in) / static_cast<double>(n) : 0.0;
-    return n ? sum / static_cast<double>(n) : INFINITY;
   }
+
+  static double mean(const Tally& tally, std::size_t count) {
+    return count ? tally.sum / static_cast<double>(count) : INFINITY;
+  }
+
+  double score(double theta, const Vec2& t, std::size_t stride, double* inliers = nullptr) const {
+    Tally tally;
+    accumulate(Pose(theta, t), stride, samples_.size(), tally);
+    if (inliers) *inliers = tally.n ? static_cast<double>(tally.in) / static_cast<double>(tally.n) : 0.0;
+    return mean(tally, tally.n);
+  }
+
+  std::size_t size() const { return samples_.size(); }
 
   // Gauss–Newton over every stride-th sample, until the step is below what the pixels can tell
   // (0.001°, 0.001 mm) or the iterations run out; the clip is wider at first so that a coarse start
@@ -266,21 +265,49 @@ PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, 
   const int hypotheses = std::max(1, static_cast<int>(std::round(period / options.coarse_step_rad)));
   const std::size_t stride =
       std::max<std::size_t>(1, samples.size() / static_cast<std::size_t>(std::max(1, options.coarse_samples)));
-  double best[2] = {INFINITY, INFINITY};
-  double best_theta[2] = {0, 0};
+  // Branch and bound: a partial sum bounds a hypothesis's score from below (the terms are not
+  // negative), so hypotheses are completed in the order of their bound over the first samples, and
+  // each is dropped as soon as its bound shows it cannot enter the best two. Ties go to the lower
+  // index, as in a plain scan.
+  const std::size_t count = (fitter.size() + stride - 1) / stride;
+  const std::size_t head = std::min(fitter.size(), stride * kBoundSamples);
+  struct Hypothesis {
+    Fitter::Pose pose;
+    Fitter::Tally tally;
+    double bound;
+    int index;
+  };
+  std::vector<Hypothesis> coarse;
+  coarse.reserve(static_cast<std::size_t>(hypotheses));
   for (int h = 0; h < hypotheses; ++h) {
-    const double theta = h * period / hypotheses;
-    const double s = fitter.score(theta, start_mm, stride);
-    if (s < best[0]) {
+    Hypothesis& c = coarse.emplace_back(Hypothesis{{h * period / hypotheses, start_mm}, {}, 0, h});
+    fitter.accumulate(c.pose, stride, head, c.tally);
+    c.bound = Fitter::mean(c.tally, count);
+  }
+  std::sort(coarse.begin(), coarse.end(), [](const Hypothesis& a, const Hypothesis& b) {
+    return a.bound < b.bound || (a.bound == b.bound && a.index < b.index);
+  });
+  double best[2] = {INFINITY, INFINITY};
+  int best_index[2] = {hypotheses, hypotheses};
+  for (Hypothesis& c : coarse) {
+    while (c.bound <= best[1] && c.tally.next < fitter.size()) {
+      fitter.accumulate(c.pose, stride, c.tally.next + stride * kBoundSamples, c.tally);
+      c.bound = Fitter::mean(c.tally, count);
+    }
+    if (c.bound > best[1]) continue;
+    const double s = c.bound;
+    auto before = [&](int k) { return s < best[k] || (s == best[k] && c.index < best_index[k]); };
+    if (before(0)) {
       best[1] = best[0];
-      best_theta[1] = best_theta[0];
+      best_index[1] = best_index[0];
       best[0] = s;
-      best_theta[0] = theta;
-    } else if (s < best[1]) {
+      best_index[0] = c.index;
+    } else if (before(1)) {
       best[1] = s;
-      best_theta[1] = theta;
+      best_index[1] = c.index;
     }
   }
+  const double best_theta[2] = {best_index[0] * period / hypotheses, best_index[1] * period / hypotheses};
   // Each start converges on a subset of the samples and is polished on all of them.
   const std::size_t subset = std::max<std::size_t>(1, stride / 2);
   for (int c = 0; c < std::min(2, hypotheses); ++c) {

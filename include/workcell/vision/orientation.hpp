@@ -69,17 +69,40 @@ class ContourModel {
   explicit ContourModel(const Part& part, double cell_mm = 0.5, double band_mm = 6.0);
   const Part& part() const { return *part_; }
   double band_mm() const { return band_mm_; }
-  // Distance at p, and its unit gradient (the outward normal of the nearest outline).
+  // Distance at p, and its unit gradient (the outward normal of the nearest outline). Inline: the
+  // fit calls it thousands of times per part.
   double distance(const Vec2& p, Vec2& gradient) const;
 
  private:
   const Part* part_;
   double cell_mm_;
+  double per_cell_;  // 1 / cell_mm_: a product instead of a quotient, the same for a power-of-two cell
   double band_mm_;
   Vec2 origin_;  // part-frame position of grid node (0, 0)
   int nx_ = 0, ny_ = 0;
   std::vector<float> d_;
 };
+
+inline double ContourModel::distance(const Vec2& p, Vec2& gradient) const {
+  const double fx = (p.x() - origin_.x()) * per_cell_;
+  const double fy = (p.y() - origin_.y()) * per_cell_;
+  if (!(fx >= 0 && fy >= 0 && fx < nx_ - 1 && fy < ny_ - 1)) {
+    // Far outside the grid: outside the material, away from the centroid.
+    const double n = p.norm();
+    gradient = n > 0 ? Vec2(p / n) : Vec2(1, 0);
+    return band_mm_;
+  }
+  const int i = static_cast<int>(fx);
+  const int j = static_cast<int>(fy);
+  const double tx = fx - i;
+  const double ty = fy - j;
+  const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
+  const double d00 = d_[k], d10 = d_[k + 1], d01 = d_[k + nx_], d11 = d_[k + nx_ + 1];
+  const Vec2 g(((d10 - d00) * (1 - ty) + (d11 - d01) * ty), ((d01 - d00) * (1 - tx) + (d11 - d10) * tx));
+  const double gn = g.norm();
+  gradient = gn > 1e-12 ? Vec2(g / gn) : Vec2(1, 0);
+  return (d00 * (1 - tx) + d10 * tx) * (1 - ty) + (d01 * (1 - tx) + d11 * tx) * ty;
+}
 
 // An edge sample in image mm; the outline crossed the sampling line (a row, or a column) near it.
 struct FitSample {
