@@ -228,8 +228,11 @@ Analysis Analyzer::finish(bool frames_ran_out) {
   const std::int64_t background = static_cast<std::int64_t>(out.rows) * geometry_.width - blob_pixels;
   out.noise_fraction = background > 0 ? static_cast<double>(speck_pixels) / static_cast<double>(background) : 0.0;
   const bool noisy = out.noise_fraction > config_.max_noise_fraction;
-  const std::string noise_detail = fmt::format("{:.2f} % of the background pixels are specks (limit {:.2f} %)",
-                                               100 * out.noise_fraction, 100 * config_.max_noise_fraction);
+  // Formatted only when an image is refused as noisy: most are not.
+  auto noise_detail = [&] {
+    return fmt::format("{:.2f} % of the background pixels are specks (limit {:.2f} %)", 100 * out.noise_fraction,
+                       100 * config_.max_noise_fraction);
+  };
 
   double largest = 0;
   for (std::size_t k = 0; k < library_->parts().size(); ++k)
@@ -245,7 +248,7 @@ Analysis Analyzer::finish(bool frames_ran_out) {
       out.refusals.push_back({reason, std::move(detail), s.centroid_mm, s.area_mm2});
     };
     if (noisy) {
-      refuse(RefusalReason::too_noisy, noise_detail);
+      refuse(RefusalReason::too_noisy, noise_detail());
     } else if (b.touches_side || b.touches_top) {
       refuse(RefusalReason::touches_window_edge, b.touches_side
                                                      ? "the silhouette reaches the left or right edge of the window"
@@ -267,7 +270,7 @@ Analysis Analyzer::finish(bool frames_ran_out) {
   }
   if (out.parts.empty() && out.refusals.empty())
     out.refusals.push_back({noisy ? RefusalReason::too_noisy : RefusalReason::no_part,
-                            noisy ? noise_detail : "no silhouette larger than a speck in the image"});
+                            noisy ? noise_detail() : "no silhouette larger than a speck in the image"});
   return out;
 }
 
