@@ -7,14 +7,14 @@ set(link_codec ${PROJECT_SOURCE_DIR}/src/link/wire.cpp ${PROJECT_SOURCE_DIR}/src
 
 add_executable(link_fuzz_corpus link_fuzz_corpus.cpp ${link_codec})
 target_include_directories(link_fuzz_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests/link)
-target_link_libraries(link_fuzz_corpus PRIVATE workcell_options workcell_geometry ZLIB::ZLIB)
+target_link_libraries(link_fuzz_corpus PRIVATE workcell_options workcell_geometry ZLIB::ZLIB fmt::fmt)
 
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_executable(link_decode_fuzz link_decode_fuzz.cpp ${link_codec})
   target_compile_options(link_decode_fuzz PRIVATE ${fuzz_flags})
   target_link_options(link_decode_fuzz PRIVATE ${fuzz_flags})
-  target_link_libraries(link_decode_fuzz PRIVATE workcell_options workcell_geometry ZLIB::ZLIB)
+  target_link_libraries(link_decode_fuzz PRIVATE workcell_options workcell_geometry ZLIB::ZLIB fmt::fmt)
   # The readers' and decoders' fuzzers: the modules they use are instrumented with them (the
   # top-level CMakeLists.txt compiles everything with -fsanitize=fuzzer-no-link when WORKCELL_FUZZ is on).
   foreach(reader scenario cell robot image)

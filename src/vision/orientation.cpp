@@ -78,7 +78,7 @@ ParameterTable::Match ParameterTable::match(const RectangleParameters& measured,
 // ---- (b) contour fitting ----
 
 ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
-    : part_(&part), cell_mm_(cell_mm), per_cell_(1 / cell_mm), band_mm_(band_mm) {
+    : part_(&part), per_cell_(1 / cell_mm), band_mm_(band_mm) {
   Vec2 lo = Vec2::Constant(INFINITY);
   Vec2 hi = Vec2::Constant(-INFINITY);
   for (const auto& s : part.boundary()) {

@@ -75,8 +75,8 @@ class ContourModel {
 
  private:
   const Part* part_;
-  double cell_mm_;
-  double per_cell_;  // 1 / cell_mm_: a product instead of a quotient, the same for a power-of-two cell
+  // 1 / the grid's cell (mm): a product instead of a quotient, the same for a power-of-two cell.
+  double per_cell_;
   double band_mm_;
   Vec2 origin_;  // part-frame position of grid node (0, 0)
   int nx_ = 0, ny_ = 0;
