@@ -120,6 +120,7 @@ void ReducedTorqueModel::reset() {
   beta_ = kHalfPi;
   velocity_x_ = 0.0;
   first_.reset();
+  last_samples_.reset();
 }
 
 EllipseProblem ReducedTorqueModel::problem(const PathInput& in) const {
@@ -132,33 +133,64 @@ EllipseProblem ReducedTorqueModel::problem(const PathInput& in) const {
           config_.robot_speed};
 }
 
+// A robot faster than the belt meets it once (solve_virtual_interception_exact), at or before
+// sample n exactly when (4.29)'s residual at the part's position then, C1 + v_c·n·τs, is ≤ 0. So
+// N = ⌈T/τs⌉ follows from a residual or two beside the last sample's N (one less, as a rule),
+// where the root itself to machine precision takes a dozen: the same N, for a sixth of the work.
+std::optional<double> ReducedTorqueModel::samples_from_last(const EllipseProblem& p) const {
+  if (!last_samples_ || !(p.belt_speed > 0.0) || !(p.robot_speed > p.belt_speed)) return std::nullopt;
+  const double period = config_.timing.sample_period;
+  // The 1e-9 of a sample is the slack of ⌈T/τs − 1e-9⌉ below.
+  const auto met_by = [&](double n) {
+    return virtual_interception_residual(p, p.c1 + p.belt_speed * (n + 1e-9) * period) <= 0.0;
+  };
+  double n = std::max(1.0, *last_samples_ - 1.0);
+  if (met_by(n)) {
+    while (n > 1.0 && met_by(n - 1.0)) n -= 1.0;
+    return n;
+  }
+  // Later than expected (the belt sped up): a few samples on, or the full solution.
+  for (int tries = 0; tries < 8; ++tries)
+    if (met_by(n += 1.0)) return n;
+  return std::nullopt;
+}
+
 PathStep ReducedTorqueModel::intercept(const PathInput& in) {
   PathStep out;
   out.phase = Phase::intercept;
   if (!start_) start_ = in.command;
   const auto p = problem(in);
   const bool exact_solver = config_.solver == EllipseSolver::exact;
-  const auto sol =
-      exact_solver ? solve_virtual_interception_exact(p) : solve_virtual_interception_linearised(p, *linearised_);
-  if (!first_) {
-    // Both solvers once, at the first sample, for the summary; then only the chosen one runs.
-    const auto exact = exact_solver ? sol : solve_virtual_interception_exact(p);
-    const auto lin = exact_solver ? solve_virtual_interception_linearised(p, *linearised_) : sol;
-    if (exact.x_vo) first_ = SolverComparison{*exact.x_vo, lin.x_vo.value_or(std::numeric_limits<double>::quiet_NaN())};
-  }
-  if (!sol.x_vo) {
-    out.refusal = sol.refusal;
-    return out;
-  }
+  const auto& timing = config_.timing;
   // The solver gives the meeting at speed V_r; the robot can only arrive at a sample instant. Aim at
   // the meeting N whole samples from now (N = ⌈T/τs⌉) and cover the arc in N equal steps, at most
   // V_r·τs each, so the part is exactly s behind B′ when the effector gets there (4.55 then holds).
-  const auto& timing = config_.timing;
+  std::optional<double> samples_known = exact_solver && first_ ? samples_from_last(p) : std::nullopt;
+  std::optional<double> x_solved;
+  if (!samples_known) {
+    const auto sol =
+        exact_solver ? solve_virtual_interception_exact(p) : solve_virtual_interception_linearised(p, *linearised_);
+    if (!first_) {
+      // Both solvers once, at the first sample, for the summary; then only the chosen one runs.
+      const auto exact = exact_solver ? sol : solve_virtual_interception_exact(p);
+      const auto lin = exact_solver ? solve_virtual_interception_linearised(p, *linearised_) : sol;
+      if (exact.x_vo)
+        first_ = SolverComparison{*exact.x_vo, lin.x_vo.value_or(std::numeric_limits<double>::quiet_NaN())};
+    }
+    if (!sol.x_vo) {
+      out.refusal = sol.refusal;
+      return out;
+    }
+    x_solved = sol.x_vo;
+  }
   const double step_max = config_.robot_speed * timing.sample_period;
-  const double t_meet =
-      p.belt_speed > 0.0 ? (*sol.x_vo - p.c1) / p.belt_speed : remaining_arc(p, *sol.x_vo) / config_.robot_speed;
-  const double samples = std::max(1.0, std::ceil(t_meet / timing.sample_period - 1e-9));
-  const double x_vo = p.belt_speed > 0.0 ? p.c1 + p.belt_speed * samples * timing.sample_period : *sol.x_vo;
+  const double samples = samples_known ? *samples_known : [&] {
+    const double t_meet =
+        p.belt_speed > 0.0 ? (*x_solved - p.c1) / p.belt_speed : remaining_arc(p, *x_solved) / config_.robot_speed;
+    return std::max(1.0, std::ceil(t_meet / timing.sample_period - 1e-9));
+  }();
+  last_samples_ = samples;
+  const double x_vo = p.belt_speed > 0.0 ? p.c1 + p.belt_speed * samples * timing.sample_period : *x_solved;
   const double a = horizontal_axis(p, x_vo), b = std::abs(p.z_mo);
   const EllipseArc ellipse(a, b);
   const double arc = ellipse.at(beta_);

@@ -68,6 +68,8 @@ class ReducedTorqueModel final : public PathModel {
   enum class Stage { intercept, transition, synchronise };
   EllipseProblem problem(const PathInput& in) const;
   PathStep intercept(const PathInput& in);
+  // The whole samples to the meeting from the last sample's count, when that is cheap and sure.
+  std::optional<double> samples_from_last(const EllipseProblem& p) const;
   PathStep transition(const PathInput& in);
 
   ReducedTorqueConfig config_;
@@ -77,6 +79,7 @@ class ReducedTorqueModel final : public PathModel {
   double beta_ = std::numbers::pi / 2;  // angle of the current command on the ellipse (π/2 at A)
   double velocity_x_ = 0.0;             // transition: the command's x velocity
   std::optional<SolverComparison> first_;
+  std::optional<double> last_samples_;  // N at the last sample of the interception
 };
 
 }  // namespace workcell::planning
