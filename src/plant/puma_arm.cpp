@@ -166,8 +166,10 @@ void PumaArm::append_trace_values(std::vector<double>& row) const {
   for (int i = 0; i < kJoints; ++i) row.push_back(units::to_deg(q_[i]));
   if (counters_)
     for (const std::int16_t c : counters_->signed_counts()) row.push_back(c);
-  if (has_torques_)
-    for (int i = 0; i < kJoints; ++i) row.push_back(tau_[i]);
+  if (has_torques_) {
+    const Joints tau = torques();
+    for (int i = 0; i < kJoints; ++i) row.push_back(tau[i]);
+  }
 }
 
 // ---- KinematicArm ----
@@ -186,7 +188,13 @@ KinematicArm::KinematicArm(RobotModel arm, RobotModel controller, ArmOptions opt
 
 void KinematicArm::on_reset() {
   qd_.setZero();
-  if (dynamics_) tau_ = dynamics_->gravity(q_);
+  qdd_.setZero();
+  moved_ = false;
+}
+
+Joints KinematicArm::torques() const {
+  if (!dynamics_) return tau_;
+  return moved_ ? dynamics_->inverse(q_, qd_, qdd_) : dynamics_->gravity(q_);
 }
 
 void KinematicArm::step(const ToolPose& setpoint, double dt) {
@@ -194,10 +202,10 @@ void KinematicArm::step(const ToolPose& setpoint, double dt) {
   // Holding (after a fault) is motion at rest.
   const Joints q_next = target ? *target : q_;
   const Joints qd_next = target ? Joints((q_next - q_) / dt) : Joints::Zero();
-  const Joints qdd = target ? Joints((qd_next - qd_) / dt) : Joints::Zero();
+  qdd_ = target ? Joints((qd_next - qd_) / dt) : Joints::Zero();
   q_ = target_ = q_next;
   qd_ = qd_next;
-  if (dynamics_) tau_ = dynamics_->inverse(q_, qd_, qdd);
+  moved_ = true;
   update_counters();
 }
 

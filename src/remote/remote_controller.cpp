@@ -424,7 +424,8 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
             cell.update(m);
           } else if constexpr (std::is_same_v<M, link::SensorState>) {
             if (!started) return;
-            if (has_pending_step && pending_truth) recorder.fine_step(pending_step_time, *pending_truth);
+            if (has_pending_step && pending_truth)
+              recorder.fine_step(pending_step_time, [&] { return *pending_truth; });
             cell.update(m);
             const double t = cell.seconds(m.sample_time_ns);
             releases.sensor(t);
@@ -453,7 +454,8 @@ RemoteRun run_against_cell(const sim::Scenario& s, const RemoteOptions& options)
               remote_feedback->after_command();
               if ((out.link_lost = remote_feedback->lost())) running = false;
             }
-            if (has_pending_step && pending_truth) recorder.fine_step(pending_step_time, *pending_truth);
+            if (has_pending_step && pending_truth)
+              recorder.fine_step(pending_step_time, [&] { return *pending_truth; });
             has_pending_step = false;
             const auto registers = cell.registers();
             if (pending_truth && !recorder.sample(t, *pending_truth, {}, &registers)) running = false;

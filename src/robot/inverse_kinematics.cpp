@@ -109,12 +109,17 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
   const Vec3 w12 = w1.cross(w2);
   std::array<double, 2> theta3{}, c3{}, s3{};
   std::array<Vec3, 2> p3;
-  for (std::size_t e = 0; e < 2; ++e) {
+  std::array<bool, 2> elbow_solved{};
+  // An elbow root is solved when a configuration the filter keeps needs it (the first always).
+  const auto elbow = [&](std::size_t e) {
+    if (elbow_solved[e]) return;
+    elbow_solved[e] = true;
     theta3[e] = wrap(folded.theta + (e == 0 ? phi : -phi));
     c3[e] = std::cos(theta3[e]);
     s3[e] = std::sin(theta3[e]);
     p3[e] = rotate(w3, c3[e], s3[e], u3) + point_[2] - shoulder_;
-  }
+  };
+  elbow(0);
   const TwoAxes sh = two_axes(w1, w2, p3[0], to_wrist);
   if (sh.gamma_squared < -kReachTolerance * to_wrist.squaredNorm()) {
     out.failure = IkFailure::inside_shoulder_offset;
@@ -133,6 +138,7 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
       const int elbow_sign = e == 0 ? 1 : -1;
       const bool up = elbow_sign * arm_sign * vertical > 0;
       if (filter.up && *filter.up != up) continue;
+      elbow(e);
       const Angle a2 = rotation_between(w2, p3[e], z);
       // Wrist: R4 R5 R6 = (R1 R2 R3)^-1 g.rotation, applied to the directions of axes 6 and 5.
       const auto unwind = [&](const Vec3& x) {

@@ -114,20 +114,24 @@ Recorder::Recorder(const Scenario& s, const control::Controller& controller, std
   result_.scenario = s;
 }
 
-void Recorder::fine_step(double t, const PlantTruth& truth) {
+void Recorder::fine_step(double t, const std::function<PlantTruth()>& truth) {
+  std::optional<PlantTruth> now;
+  const auto get = [&]() -> const PlantTruth& { return now ? *now : now.emplace(truth()); };
   auto& sum = result_.summary;
-  const auto vision = controller_.vision_reports().latest();
-  if (vision && vision->value.frames_taken > 0 && !capture_seen_) {
-    capture_seen_ = true;
-    sum.true_target_at_capture = truth.part_target;
+  if (!capture_seen_) {
+    const auto vision = controller_.vision_reports().latest();
+    if (vision && vision->value.frames_taken > 0) {
+      capture_seen_ = true;
+      sum.true_target_at_capture = get().part_target;
+    }
   }
   const auto& ev = controller_.cycle().events();
   if (ev.interception_command_time && !interception_time_ && t >= *ev.interception_command_time + tau_a_ - 1e-12) {
     interception_time_ = t;
-    sum.interception_point = truth.effector;
-    if (ev.interception_command) sum.interception_miss = (truth.effector - *ev.interception_command).norm();
+    sum.interception_point = get().effector;
+    if (ev.interception_command) sum.interception_miss = (get().effector - *ev.interception_command).norm();
   }
-  if (sync_start_ && !sync_start_point_ && t >= *sync_start_ - 1e-12) sync_start_point_ = truth.effector;
+  if (sync_start_ && !sync_start_point_ && t >= *sync_start_ - 1e-12) sync_start_point_ = get().effector;
 }
 
 void Recorder::keep(Trace::Row row) {
@@ -338,9 +342,11 @@ void Simulation::sense(std::int64_t tick) {
 bool Simulation::settle(std::int64_t tick) {
   auto& st = *state_;
   const double t = static_cast<double>(tick) * st.dt;
-  const auto truth = st.plant.truth();
-  st.recorder.fine_step(t, truth);
-  if (tick % st.substeps == 0) {
+  if (tick % st.substeps != 0) {
+    st.recorder.fine_step(t, [&] { return st.plant.truth(); });
+  } else {
+    const auto truth = st.plant.truth();
+    st.recorder.fine_step(t, [&] { return truth; });
     const auto& arm = st.plant.arm();
     st.arm_values.clear();
     arm.append_trace_values(st.arm_values);

@@ -51,7 +51,7 @@ class PumaArm : public Arm {
 
   const Joints& joints() const { return q_; }
   // Joint torques: the ones the motion needs (kinematic) or the ones applied (dynamic).
-  const Joints& torques() const { return tau_; }
+  virtual Joints torques() const { return tau_; }
   const Kinematics& arm_kinematics() const { return arm_; }
   const Kinematics& controller_kinematics() const { return controller_; }
   // The counter board, when the controller model has encoders.
@@ -95,11 +95,15 @@ class KinematicArm final : public PumaArm {
  public:
   KinematicArm(RobotModel arm, RobotModel controller, ArmOptions options = {});
   void step(const ToolPose& setpoint, double dt) override;
+  // Computed when asked (a trace row, every τs), not on every fine step.
+  Joints torques() const override;
 
  private:
   void on_reset() override;
   std::optional<Dynamics> dynamics_;
   Joints qd_ = Joints::Zero();
+  Joints qdd_ = Joints::Zero();
+  bool moved_ = false;  // since the reset: at rest there, the torques are gravity's
 };
 
 enum class Feedforward { none, gravity, inverse_dynamics };

@@ -3,6 +3,7 @@
 // long run's record stays small: docs/formats.md) and the summary, from the controller's status and
 // events and the plant's truth. The same for a run in one process and for a controller whose plant
 // is behind a link (the cell emulator then sends its truth beside the sensor data).
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,8 +22,10 @@ class Recorder {
   Recorder(const Scenario& scenario, const control::Controller& controller, std::vector<std::string> arm_columns,
            double total_delay, double fine_step);
 
-  // Every fine step, after the controller's releases of that step.
-  void fine_step(double t, const PlantTruth& truth);
+  // Every fine step, after the controller's releases of that step. `truth()` gives the plant's
+  // truth; it is asked for only on the few steps that record something (an arm's forward
+  // kinematics is most of a simulated fine step).
+  void fine_step(double t, const std::function<PlantTruth()>& truth);
   // Every sample period, after fine_step(): a trace row. False once the run is over (the robot at
   // rest after the cycle ended).
   bool sample(double t, const PlantTruth& truth, std::span<const double> arm_values,
