@@ -171,4 +171,49 @@ TEST(ReducedTorque, ArrivesAtBPrimeWithoutXVelocityThenSynchronises) {
   }
 }
 
+TEST(ReducedTorque, EverySamplesMeetingCountIsTheFullSolutions) {
+  // After the first sample the model counts the samples to the meeting from the last count
+  // (samples_from_last); at every sample it must be ⌈T/τs⌉ of the root solved in full, also while
+  // the belt speeds up and slows down.
+  const auto timing = thesis_timing();
+  const double lead = 0.01;
+  ReducedTorqueModel rt({0.2, lead, EllipseSolver::exact, 3, timing});
+  PathInput in;
+  in.command = workcell::Vec3(0.21, 0.3, -0.1);
+  in.part = workcell::Vec3(-0.72, 0.38, -0.25);
+  const workcell::Vec3 start = in.command;
+  double beta = kHalfPi;
+  int compared = 0;
+  for (int k = 0; k < 400; ++k) {
+    in.k = k;
+    in.belt_speed = 0.1 * (1.0 + 0.3 * std::sin(0.2 * k));
+    // The problem the model solves at this sample (ReducedTorqueModel::problem).
+    const EllipseProblem p{in.part.x() + in.belt_speed * timing.preparatory_delay + lead - start.x(),
+                           in.part.y() - start.y(),
+                           in.part.z() - start.z(),
+                           beta,
+                           in.belt_speed,
+                           0.2};
+    const auto st = rt.step(in);
+    ASSERT_FALSE(st.refusal) << k;
+    if (st.phase != Phase::intercept) break;
+    const auto full = solve_virtual_interception_exact(p);
+    ASSERT_TRUE(full.x_vo) << k;
+    const double t_meet = (*full.x_vo - p.c1) / p.belt_speed;
+    const double samples = std::max(1.0, std::ceil(t_meet / timing.sample_period - 1e-9));
+    EXPECT_DOUBLE_EQ(st.predicted_intercept_time, samples * timing.sample_period) << k;
+    ++compared;
+    if (st.interception_completed) break;
+    // β of the new command on this sample's ellipse, for the next sample's problem.
+    const double x_vo = p.c1 + p.belt_speed * samples * timing.sample_period;
+    const double a = std::hypot(x_vo, p.y_mo);
+    in.command += st.increment;
+    const workcell::Vec3 centre(start.x(), start.y(), start.z() + p.z_mo);
+    const workcell::Vec3 d = in.command - centre;
+    beta = std::atan2(d.z() * (p.z_mo < 0 ? 1.0 : -1.0) / std::abs(p.z_mo), std::hypot(d.x(), d.y()) / a);
+    in.part.x() += in.belt_speed * timing.sample_period;
+  }
+  EXPECT_GT(compared, 50);
+}
+
 }  // namespace
