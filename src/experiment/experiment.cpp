@@ -23,6 +23,7 @@ constexpr const char* measured_note =
     "Measured on this machine with std::chrono::steady_clock: these numbers differ from run to run";
 
 std::string cell_text(const Cell& c) {
+  if (!c.shown.empty()) return c.shown;
   if (const auto* d = std::get_if<double>(&c.value)) return fmt::format("{:.{}f}", *d, c.decimals);
   if (const auto* s = std::get_if<std::string>(&c.value)) return *s;
   return "—";
@@ -122,6 +123,8 @@ std::string to_text(const Experiment& e) {
   std::string out = e.title + "\n\n";
   for (const auto& n : e.notes) out += "- " + n + "\n";
   if (!e.notes.empty()) out += "\n";
+  for (const auto& d : e.differences)
+    out += fmt::format("Differs from the thesis: {}: thesis {}, here {}: {}\n\n", d.quantity, d.thesis, d.here, d.why);
   for (const auto& t : e.tables) append_table(out, t);
   if (!e.measured.empty()) {
     out += fmt::format("{}.\n\n", measured_note);
@@ -132,15 +135,23 @@ std::string to_text(const Experiment& e) {
 
 std::string to_html(const Experiment& e) {
   report::HtmlPage page(e.title);
+  if (!e.differences.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& d : e.differences) rows.push_back({d.quantity, d.thesis, d.here, d.why});
+    page.aside_table("Where the thesis differs", {"quantity", "thesis", "here", "why"}, rows);
+  }
+  for (const auto& f : e.figures) page.figure(f);
+  if (!e.zooms.empty()) page.heading("Zoomed");
+  for (const auto& f : e.zooms) page.figure(f);
+  page.heading("Tables");
   for (const auto& n : e.notes) page.paragraph(n);
   for (const auto& t : e.tables) append_html_table(page, t);
   if (!e.measured.empty()) {
-    page.heading("Measured on this machine");
+    page.begin_fold("Measured on this machine");
     page.paragraph(measured_note);
     for (const auto& t : e.measured) append_html_table(page, t);
+    page.end_fold();
   }
-  page.heading("Figures");
-  for (const auto& f : e.figures) page.figure(f);
   return page.str();
 }
 

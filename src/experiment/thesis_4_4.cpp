@@ -171,9 +171,10 @@ report::Series joint_velocity(const sim::RunResult& run, int joint) {
 
 std::vector<report::Marker> envelope_markers(const sim::Scenario& s) {
   const auto& e = s.controller.cycle.envelope;
-  return {{e.upstream_limit / mm, "upstream limit"},
-          {e.downstream_limit / mm, "downstream limit"},
-          {s.plant.camera.station_x / mm, "camera station"}};
+  using Kind = report::Marker::Kind;
+  return {{e.upstream_limit / mm, "upstream limit", Kind::limit},
+          {e.downstream_limit / mm, "downstream limit", Kind::limit},
+          {s.plant.camera.station_x / mm, "camera station", Kind::station}};
 }
 
 // ---- the thesis's numbers ----
@@ -518,11 +519,11 @@ report::Figure figure_4_9() {
     for (double d : theta) s.y.push_back(e(std::sin(d * units::deg)));
     return s;
   };
-  f.series.push_back(series("E (exact)", [](double a) { return planning::thesis_elliptic_e(a, half_pi); }));
+  f.series.push_back(series("E(α, 90°), exact", [](double a) { return planning::thesis_elliptic_e(a, half_pi); }));
   for (int n = 1; n <= 4; ++n) {
     const planning::LinearisedEllipticE e(n);
-    f.series.push_back(
-        series(fmt::format("{} segment{}", n, n == 1 ? "" : "s"), [&](double a) { return e.value(a, half_pi); }));
+    f.series.push_back(series(fmt::format("linearised, {} segment{}", n, n == 1 ? "" : "s"),
+                              [&](double a) { return e.value(a, half_pi); }));
   }
   return f;
 }
@@ -537,6 +538,28 @@ report::Figure figure_productive_space(const std::string& number_letter, const R
                    envelope_markers(run.scenario)};
   f.series.push_back(trace_series(run.trace, "workpiece_x_mm", "workpiece"));
   f.series.push_back(trace_series(run.trace, "effector_x_mm", "effector"));
+  return f;
+}
+
+// Figs. 4.14a–d (or 4.15a–d) overlaid around the interception, where the panels differ: from
+// 0.5 s before the first interception to 1 s after the last synchronisation start.
+report::Figure figure_interception_zoom(const std::string& number, double belt_speed, const std::vector<RunSpec>& specs,
+                                        Runs& runs) {
+  double from = std::numeric_limits<double>::infinity(), to = -from;
+  for (const auto& spec : specs) {
+    const auto& sum = runs(spec).summary;
+    if (sum.interception_time) from = std::min(from, *sum.interception_time - 0.5);
+    if (sum.sync_start_time) to = std::max(to, *sum.sync_start_time + 1.0);
+  }
+  report::Figure f{fmt::format("Figs. {}a–d around the interception (v_c = {:g} mm/s)", number, belt_speed),
+                   "time (s)",
+                   "x (mm)",
+                   {},
+                   {}};
+  const auto window = [&](const sim::Trace::Row& r) { return r.time >= from && r.time <= to; };
+  f.series.push_back(trace_series(runs(specs.front()).trace, "workpiece_x_mm", "workpiece", window));
+  for (const auto& spec : specs)
+    f.series.push_back(trace_series(runs(spec).trace, "effector_x_mm", "effector, " + label(spec), window));
   return f;
 }
 
@@ -688,7 +711,21 @@ Experiment run_thesis_4_4(const Thesis44Options& options) {
     const RunSpec panels[] = {mt(v), rt(v, 10), rt(v, 25), rt(v, 50)};
     for (std::size_t i = 0; i < std::size(panels); ++i)
       e.figures.push_back(figure_productive_space(fmt::format("{}{}", fig, "abcd"[i]), panels[i], runs(panels[i])));
+    e.zooms.push_back(figure_interception_zoom(fig, v, {std::begin(panels), std::end(panels)}, runs));
   }
+  const auto mt100 = joint1(runs(mt(100)));
+  e.differences = {
+      {"joint-1 torque transient, MT at 100 mm/s (Table 4.3, fig. 4.17a)", "−260 N·m", fmt::format("{:.1f} N·m", mt100),
+       "a tenth of the thesis's, with the same ratios of RT to MT: the thesis's dynamic model (appendix G) and "
+       "inertias are not Corke's PUMA 560 used here (about 2–3 kg·m² at joint 1; −260 N·m would need ten times "
+       "that), and its controller may turn the corner within one sample where the ALTER port's interpolation "
+       "and the 5-point formula spread it over five; a 2.5 kg payload does not close the gap (docs/experiments.md)"},
+      {"MT productive space (Table 4.2)", "830 mm at 100 and 150 mm/s",
+       fmt::format("{:.0f} mm at 100, {:.0f} mm at 150 mm/s", productive_mm(runs(mt(100))),
+                   productive_mm(runs(mt(150)))),
+       "the thesis's analysis ends later (M at x ≈ −650 mm at 100 mm/s, here −719 mm): the part is met further "
+       "upstream here (docs/reproductions.md)"},
+  };
   e.figures.push_back(figure_velocities("4.16a", mt(100), runs(mt(100))));
   e.figures.push_back(figure_velocities("4.16b", rt(100, 10), runs(rt(100, 10))));
   e.figures.push_back(figure_torques("Fig. 4.17a: joint-1 computed torque, MT (v_c = 100 mm/s)", runs, {mt(100)}));

@@ -27,6 +27,7 @@ struct Case {
 struct Response {
   std::vector<double> time, error_mm;
   double offset = 0, ripple = 0, max = 0, settling = 0;
+  bool settled = true;  // false: the error was still outside the band at the last sample
 };
 
 Response response_of(const sim::RunResult& run) {
@@ -49,9 +50,17 @@ Response response_of(const sim::RunResult& run) {
   for (std::size_t i = r.error_mm.size(); i-- > 0;)
     if (std::abs(r.error_mm[i] - r.offset) > 0.5) {
       r.settling = r.time[i];
+      r.settled = i + 1 < r.error_mm.size();
       break;
     }
   return r;
+}
+
+// The last time outside the band; "never settled" when that is the last sample.
+Cell settling_cell(const Response& r) {
+  auto c = number(r.settling, 2);
+  if (!r.settled) c.shown = "never settled";
+  return c;
 }
 
 std::string gains_text(const feedback::PidGains& g) {
@@ -119,7 +128,7 @@ Experiment run_thesis_5(const Thesis5Options& options) {
       const auto run = sim::simulate(scenario);
       const auto r = response_of(run);
       table.rows.push_back({text(c.name), text(c.figure), number(vc, 0), text(c.thesis), number(r.offset, 2),
-                            number(r.ripple, 2), number(r.max, 2), number(r.settling, 2)});
+                            number(r.ripple, 2), number(r.max, 2), settling_cell(r)});
       series.push_back({c.name, r.time, r.error_mm, "lines"});
     }
     // Figures like the thesis's: open loop and P; ZN PI and PID; the fine-tuned PI, MT and RT.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -27,17 +28,87 @@ void flatten(const nlohmann::ordered_json& j, const std::string& prefix, std::ve
   }
 }
 
-// A trace column against time; rows before `from` (s) are left out.
-Series column_series(const sim::Trace& trace, std::string_view column, std::string title,
-                     double from = -std::numeric_limits<double>::infinity()) {
+bool has_column(const sim::Trace& trace, std::string_view column) {
+  return std::find(trace.columns.begin(), trace.columns.end(), column) != trace.columns.end();
+}
+
+// A trace column against another (time when `x_column` is empty), over rows with time in
+// [from, to]; time measured from `t0`.
+Series column_series(const sim::Trace& trace, std::string_view x_column, std::string_view column, std::string title,
+                     double from = -std::numeric_limits<double>::infinity(),
+                     double to = std::numeric_limits<double>::infinity(), double t0 = 0.0) {
   Series s{std::move(title), {}, {}, "lines"};
   const auto c = trace.column(column);
+  const auto cx = x_column.empty() ? c : trace.column(x_column);
   for (const auto& r : trace.rows) {
-    if (r.time < from) continue;
-    s.x.push_back(r.time);
+    if (r.time < from || r.time > to) continue;
+    s.x.push_back(x_column.empty() ? r.time - t0 : r.values[cx]);
     s.y.push_back(r.values[c]);
   }
   return s;
+}
+
+Series time_series(const sim::Trace& trace, std::string_view column, std::string title) {
+  return column_series(trace, "", column, std::move(title));
+}
+
+// One series per joint of `pattern` ("q{}_deg"), those the trace has.
+Figure joint_figure(const sim::Trace& trace, std::string title, std::string y_label, std::string_view pattern) {
+  Figure f{std::move(title), "time (s)", std::move(y_label), {}, {}};
+  for (int j = 1; j <= 6; ++j) {
+    const auto column = fmt::format(fmt::runtime(pattern), j);
+    if (has_column(trace, column)) f.series.push_back(time_series(trace, column, fmt::format("joint {}", j)));
+  }
+  return f;
+}
+
+// The cycle's phases against time, as steps between the phases' rows (docs/formats.md's order).
+Figure timeline_figure(const sim::Trace& trace) {
+  static const std::vector<std::string> order = {"idle",        "acquire", "analyse", "wait",    "intercept",
+                                                 "synchronise", "return",  "done",    "refused", "aborted"};
+  Figure f{"Phases of the cycle", "time (s)", "phase", {}, {}};
+  std::vector<std::string> seen;
+  for (const auto& r : trace.rows)
+    if (std::find(seen.begin(), seen.end(), r.phase) == seen.end()) seen.emplace_back(r.phase);
+  for (const auto& p : order)
+    if (std::find(seen.begin(), seen.end(), p) != seen.end()) f.y_categories.push_back(p);
+  Series s{"phase", {}, {}, "lines"};
+  for (const auto& r : trace.rows) {
+    const auto y =
+        static_cast<double>(std::find(f.y_categories.begin(), f.y_categories.end(), r.phase) - f.y_categories.begin());
+    if (!s.y.empty() && s.y.back() != y) {  // a step: the old phase up to this row's time
+      s.x.push_back(r.time);
+      s.y.push_back(s.y.back());
+    }
+    s.x.push_back(r.time);
+    s.y.push_back(y);
+  }
+  f.series.push_back(std::move(s));
+  f.height = 300;
+  return f;
+}
+
+std::string mm_text(std::optional<double> m) { return m ? fmt::format("{:.1f} mm", *m * 1e3) : "—"; }
+std::string s_text(std::optional<double> sec) { return sec ? fmt::format("{:.3f} s", *sec) : "—"; }
+
+// Status, synchronisation error, interception, productive space and cycle time, with what the
+// thesis reports for the same path model (section 4.4.3); the experiments compare the rest.
+std::vector<std::vector<std::string>> key_figures(const sim::RunResult& run) {
+  const auto& sum = run.summary;
+  const bool mt = sum.model == "minimum-time";
+  const bool rt = sum.model == "reduced-torque";
+  const auto& e = sum.sync_error;
+  const std::string thesis_error = mt   ? "0 simulated, 1.0–2.5 measured (4.4.3.2)"
+                                   : rt ? "1.0–2.0 with a proper V_r/v_c (4.4.3.3)"
+                                        : "";
+  return {
+      {"status", sum.status, ""},
+      {"sync error RMS", e ? fmt::format("{:.3f} mm", e->rms * 1e3) : "—", ""},
+      {"sync error max |e|", e ? fmt::format("{:.3f} mm", e->max * 1e3) : "—", thesis_error},
+      {"interception time", s_text(sum.interception_time), ""},
+      {"productive space d_p", mm_text(sum.productive_space), ""},
+      {"cycle time", s_text(sum.cycle_time), ""},
+  };
 }
 
 std::vector<std::vector<std::string>> scenario_rows(const sim::Scenario& scenario) {
@@ -71,48 +142,63 @@ std::vector<std::vector<std::string>> scenario_rows(const sim::Scenario& scenari
 
 std::string run_report_html(const sim::RunResult& run, const nlohmann::ordered_json& summary) {
   const auto& s = run.scenario;
+  const auto& tr = run.trace;
   HtmlPage page(fmt::format("workcell run: {}", s.name));
   if (!s.description.empty()) page.paragraph(s.description);
-  page.heading("Parameters");
-  page.table({"parameter", "value"}, scenario_rows(s));
-  page.heading("Summary");
-  std::vector<std::vector<std::string>> rows;
-  flatten(summary, "", rows);
-  page.table({"key", "value"}, rows);
+  if (!run.summary.reason.empty()) page.paragraph("Why not ok: " + run.summary.reason);
+  page.aside_table("Key figures", {"quantity", "this run", "thesis"}, key_figures(run));
 
-  page.heading("Effector and workpiece along the conveyor (cf. fig. 4.14a)");
-  Figure x{"x position against time", "time (s)", "x (mm)", {}, {}};
-  x.series.push_back(column_series(run.trace, "workpiece_x_mm", "workpiece"));
-  x.series.push_back(column_series(run.trace, "effector_x_mm", "effector"));
-  x.series.push_back(column_series(run.trace, "command_x_mm", "command p_r"));
+  Figure x{"Effector and workpiece along the conveyor (cf. fig. 4.14a)", "time (s)", "x (mm)", {}, {}};
+  x.series.push_back(time_series(tr, "workpiece_x_mm", "workpiece"));
+  x.series.push_back(time_series(tr, "effector_x_mm", "effector"));
+  x.series.push_back(time_series(tr, "command_x_mm", "command p_r"));
   const auto& envelope = s.controller.cycle.envelope;
-  x.markers = {{envelope.upstream_limit * 1e3, "upstream limit"},
-               {envelope.downstream_limit * 1e3, "downstream limit"},
-               {s.plant.camera.station_x * 1e3, "camera station"}};
+  x.markers = {{envelope.upstream_limit * 1e3, "upstream limit", Marker::Kind::limit},
+               {envelope.downstream_limit * 1e3, "downstream limit", Marker::Kind::limit},
+               {s.plant.camera.station_x * 1e3, "camera station", Marker::Kind::station}};
   page.figure(x);
 
-  if (run.summary.sync_start_time) {
-    page.heading("Synchronisation error (cf. figs. 4.18, 4.20)");
-    Figure e{"effector x − workpiece x from the start of synchronisation", "time (s)", "error (mm)", {}, {}};
-    auto err = column_series(run.trace, "sync_error_x_mm", "x error", *run.summary.sync_start_time);
+  if (const auto from = run.summary.sync_start_time) {
     // Only while synchronising: the return home is not an error.
-    if (run.summary.sync_end_time)
-      while (!err.x.empty() && err.x.back() > *run.summary.sync_end_time) {
-        err.x.pop_back();
-        err.y.pop_back();
-      }
-    e.series.push_back(std::move(err));
-    e.markers = {{0.0, ""}};
+    Figure e{"Synchronisation error, effector x − workpiece x (cf. figs. 4.18, 4.20)",
+             "time from the start of synchronisation (s)",
+             "error (mm)",
+             {column_series(tr, "", "sync_error_x_mm", "x error", *from,
+                            run.summary.sync_end_time.value_or(std::numeric_limits<double>::infinity()), *from)},
+             {{0.0, "zero", Marker::Kind::reference},
+              {s.simulation.sync_tolerance * 1e3, "+ tolerance", Marker::Kind::limit},
+              {-s.simulation.sync_tolerance * 1e3, "− tolerance", Marker::Kind::limit}}};
     page.figure(e);
   }
 
-  page.heading("Lateral and vertical motion");
-  Figure yz{"y and z against time", "time (s)", "position (mm)", {}, {}};
-  yz.series.push_back(column_series(run.trace, "effector_y_mm", "effector y"));
-  yz.series.push_back(column_series(run.trace, "workpiece_y_mm", "workpiece y"));
-  yz.series.push_back(column_series(run.trace, "effector_z_mm", "effector z"));
-  yz.series.push_back(column_series(run.trace, "workpiece_z_mm", "workpiece z"));
-  page.figure(yz);
+  page.figure(timeline_figure(tr));
+  for (const auto& [axis, name] : {std::pair{'y', "lateral"}, std::pair{'z', "vertical"}}) {
+    Figure p{fmt::format("Path seen from {}: x–{}", axis == 'y' ? "above" : "the side", axis),
+             "x (mm)",
+             fmt::format("{} (mm, {})", axis, name),
+             {},
+             {}};
+    for (const char* who : {"effector", "workpiece", "command"})
+      p.series.push_back(column_series(tr, fmt::format("{}_x_mm", who), fmt::format("{}_{}_mm", who, axis), who));
+    page.figure(p);
+  }
+  if (has_column(tr, "q1_deg")) page.figure(joint_figure(tr, "Joint angles", "q (deg)", "q{}_deg"));
+  if (has_column(tr, "tau1_nm")) page.figure(joint_figure(tr, "Joint torques", "τ (N·m)", "tau{}_nm"));
+  if (has_column(tr, "feedback_error_mm")) {
+    Figure f{"Overall position feedback (chapter 5, docs/feedback.md)", "time (s)", "mm", {}, {{0.0, "zero"}}};
+    f.series.push_back(time_series(tr, "feedback_error_mm", "error e_x = p_w − x_act"));
+    f.series.push_back(time_series(tr, "feedback_output_mm", "PID output (offset added to the commands)"));
+    page.figure(f);
+  }
+
+  page.begin_fold("Parameters");
+  page.table({"parameter", "value"}, scenario_rows(s));
+  page.end_fold();
+  page.begin_fold("Summary (summary.json)");
+  std::vector<std::vector<std::string>> rows;
+  flatten(summary, "", rows);
+  page.table({"key", "value"}, rows);
+  page.end_fold();
   return page.str();
 }
 

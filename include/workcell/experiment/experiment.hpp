@@ -20,6 +20,7 @@ namespace workcell::experiment {
 struct Cell {
   std::variant<std::monostate, double, std::string> value;
   int decimals = 1;
+  std::string shown = {};  // when set, printed in place of the value (experiment.json keeps the value)
 };
 Cell number(double value, int decimals);  // a non-finite value becomes an empty cell
 Cell text(std::string value);
@@ -33,12 +34,20 @@ struct Table {
   std::string note;                     // how to read it, what was assumed
 };
 
+// Where a number here and the thesis's differ, and why (docs/experiments.md says more).
+struct Difference {
+  std::string quantity, thesis, here, why;
+};
+
 struct Experiment {
   std::string id, title;
   std::vector<std::string> notes;
   std::vector<Table> tables;    // reproducible: the same code gives the same numbers
   std::vector<Table> measured;  // timings on this machine: they differ from run to run
   std::vector<report::Figure> figures;
+  // For the page and the text only: zooms of the figures, and the differences from the thesis.
+  std::vector<report::Figure> zooms;
+  std::vector<Difference> differences;
 };
 
 // {"experiment", "title", "notes", "tables": [{id, title, columns, rows, note}], "figures": [titles],
@@ -46,7 +55,8 @@ struct Experiment {
 nlohmann::ordered_json to_json(const Experiment& e);
 // The tables as aligned text, the measured ones last and labelled as such.
 std::string to_text(const Experiment& e);
-// A self-contained page: notes, tables and every figure (gnuplot SVG inline).
+// A self-contained page: the figures and their zooms, the differences from the thesis beside
+// them, then the notes and tables, the measured ones folded.
 std::string to_html(const Experiment& e);
 
 // The experiments the CLI knows, by id.
