@@ -52,7 +52,7 @@ void run_design(const DesignOptions& o) {
     const std::filesystem::path dir = o.out;
     std::filesystem::create_directories(dir);
     write_file(dir / "design.html", design::sweep_html(report));
-    write_file(dir / "run.json", run_json({o.cell, {}}, status));
+    write_file(dir / "run.json", run_json({o.cell, {}, cell.inputs}, status));
   }
   if (o.json)
     fmt::print("{}\n", design::to_json(report).dump(2));

@@ -45,6 +45,13 @@ struct RunOptions {
   bool quiet = false;
 };
 
+// What run.json records: the scenario, its overrides and every other file read, the placement among them.
+RunRecord run_record(const RunOptions& o, const sim::Scenario& scenario) {
+  RunRecord record{o.scenario, o.overrides, scenario.inputs};
+  if (!o.placement.empty()) record.inputs.emplace_back(o.placement);
+  return record;
+}
+
 double us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
 
 void print_stats(const runtime::RunSnapshot& rt) {
@@ -128,7 +135,7 @@ ExitStatus run_against_cell(const RunOptions& o, const sim::Scenario& scenario, 
       j["feedback_elsewhere"]["host"]["stale_status"] = h->stale_status;
     }
   }
-  write_run_outputs(dir, result.run, {o.scenario, o.overrides}, o.quiet, j.dump(2) + "\n");
+  write_run_outputs(dir, result.run, run_record(o, result.run.scenario), o.quiet, j.dump(2) + "\n");
   if (!o.quiet && o.stats) {
     fmt::print("  state to command: {}\n", j["state_to_command"].dump());
     for (const char* key : {"vision_elsewhere", "feedback_elsewhere"})
@@ -144,7 +151,7 @@ ExitStatus run_in_process(const RunOptions& o, const sim::Scenario& scenario, co
   options.cpus = link_thread.cpus;
   options.lock_memory = o.lock_memory;
   const auto result = sim::run_realtime(scenario, options);
-  write_run_outputs(dir, result.run, {o.scenario, o.overrides}, o.quiet,
+  write_run_outputs(dir, result.run, run_record(o, result.run.scenario), o.quiet,
                     runtime::to_json(result.runtime).dump(2) + "\n");
   if (!o.quiet) {
     // Said once, clearly: what this machine did not allow (CI runs without real-time privileges).

@@ -79,9 +79,13 @@ std::string run_json(const RunRecord& record, ExitStatus status) {
   j["program"] = {{"version", program_version()}, {"commit", program_commit()}};
   j["command_line"] = i.args;
   j["working_directory"] = i.working_directory;
-  j["scenario"] = record.scenario.empty() ? nlohmann::ordered_json(nullptr)
-                                          : nlohmann::ordered_json{{"path", record.scenario.string()},
-                                                                   {"sha256", file_sha256(record.scenario)}};
+  const auto hashed = [](const fs::path& file) {
+    return nlohmann::ordered_json{{"path", file.string()}, {"sha256", file_sha256(file)}};
+  };
+  j["scenario"] = record.scenario.empty() ? nlohmann::ordered_json(nullptr) : hashed(record.scenario);
+  auto inputs = nlohmann::ordered_json::array();
+  for (const auto& file : record.inputs) inputs.push_back(hashed(file));
+  j["inputs"] = inputs;
   // In the order given; a key given twice holds its last value, the one in effect.
   auto overrides = nlohmann::ordered_json::object();
   for (const auto& o : record.overrides) {

@@ -13,12 +13,13 @@ namespace workcell::cli {
 void record_invocation(int argc, const char* const* argv);
 
 struct RunRecord {
-  std::filesystem::path scenario;      // the scenario or cell file read; empty when none (experiment)
-  std::vector<std::string> overrides;  // --set KEY=VALUE, in the order given
+  std::filesystem::path scenario;             // the scenario or cell file read; empty when none (experiment)
+  std::vector<std::string> overrides;         // --set KEY=VALUE, in the order given
+  std::vector<std::filesystem::path> inputs;  // the other files it read (sim::Scenario::inputs, design::Cell::inputs)
 };
 
 // run.json: program version and commit, command line, working directory, the scenario's path and
-// SHA-256, the overrides as key/value, start time (UTC) and the exit status.
+// SHA-256, the same of every other file read, the overrides as key/value, start time (UTC) and the exit status.
 std::string run_json(const RunRecord& record, ExitStatus status);
 
 // The output directory when --out is not given: the scenario's `directory`, or with overrides,

@@ -28,7 +28,7 @@ void run_simulate(const SimulateOptions& o) {
       o.out.empty() ? default_output_directory(scenario.output.directory, o.overrides) : std::filesystem::path(o.out);
   check_output_directory(dir);
   const auto run = sim::simulate(scenario);
-  write_run_outputs(dir, run, {o.scenario, o.overrides}, o.quiet);
+  write_run_outputs(dir, run, {o.scenario, o.overrides, scenario.inputs}, o.quiet);
   // Anything but a cycle that met its tolerances is said by the exit status too.
   exit_with(run_exit_status(run.summary));
 }

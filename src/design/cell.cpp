@@ -96,7 +96,9 @@ Station read_station(config::Table& root, Cell& c) {
   c.vision.matching_time = matching_ms * ms;
   if (!camera) return station;
   try {
-    station.parts = vision::PartsLibrary::load_named(c.source, parts_file);
+    const auto file = vision::PartsLibrary::named_file(c.source, parts_file);
+    c.inputs.push_back(file);
+    station.parts = vision::PartsLibrary::load(file);
   } catch (const std::invalid_argument& e) {
     root.optional_table("vision")->fail("parts_file", e.what());
   } catch (const config::Error& e) {

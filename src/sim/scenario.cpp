@@ -22,6 +22,12 @@ namespace {
 
 constexpr double kMaxRunTime = 3600;  // s: simulation.max_time_s, and the times of the belt's profile
 
+// A file the scenario made the reader read, for run.json: recorded before it is read, so that a
+// refused file is named too.
+void record_input(Scenario& s, const std::filesystem::path& file) {
+  if (std::ranges::find(s.inputs, file) == s.inputs.end()) s.inputs.push_back(file);
+}
+
 void read_conveyor(config::Table t, Scenario& s) {
   auto& c = s.plant.conveyor;
   c.nominal_speed = t.number("speed_mm_s", Range::between(0, 2000), "mm/s") * mm;
@@ -73,7 +79,9 @@ void read_camera(config::Table& root, Scenario& s) {
     p.station = std::make_shared<const vision::StationConfig>(vision::read_station_config(*v));
     if (p.vision_source == VisionSource::camera) {
       try {
-        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load_named(s.source, parts_file));
+        const auto file = vision::PartsLibrary::named_file(s.source, parts_file);
+        record_input(s, file);
+        p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(file));
       } catch (const std::invalid_argument& e) {
         v->fail("parts_file", e.what());
       } catch (const config::Error& e) {
@@ -127,13 +135,15 @@ void read_workpiece(config::Table w, Scenario& s) {
 // A robot file by name or path (from the scenario's folder), with `tool_mm` appended to its tool
 // transform; loaded only when the arm needs it, but its keys are always read so a scenario can
 // switch arms with --set.
-std::optional<robot::RobotModel> read_robot_model(config::Table& r, const Scenario& s, std::string_view name_key,
+std::optional<robot::RobotModel> read_robot_model(config::Table& r, Scenario& s, std::string_view name_key,
                                                   std::string_view fallback, std::string_view tool_key, bool needed) {
   const std::string name = r.string_or(name_key, fallback);
   const auto tool = r.optional_numbers(tool_key, 3, Range::between(-2000, 2000), "mm");
   if (!needed) return std::nullopt;
   try {
-    auto model = robot::load_robot(robot::resolve_named_robot(name, s.source));
+    const auto file = robot::resolve_named_robot(name, s.source);
+    record_input(s, file);
+    auto model = robot::load_robot(file);
     if (tool)
       model.tool = model.tool * robot::Pose{robot::Mat3::Identity(), Vec3((*tool)[0], (*tool)[1], (*tool)[2]) * mm};
     return model;
@@ -347,8 +357,9 @@ void read_wrist_camera(config::Table& root, Scenario& s) {
   auto& p = s.plant;
   if (!p.parts) {
     try {
-      p.parts = std::make_shared<const vision::PartsLibrary>(
-          vision::PartsLibrary::load(vision::PartsLibrary::default_file()));
+      const auto file = vision::PartsLibrary::default_file();
+      record_input(s, file);
+      p.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(file));
     } catch (const config::Error& e) {
       for (const auto& issue : e.issues()) root.fail("wrist_camera", issue.to_string());
     }

@@ -262,8 +262,8 @@ PartsLibrary PartsLibrary::from_string(std::string_view toml, const std::string&
 
 std::filesystem::path PartsLibrary::default_file() { return config::data_directory().path / "data" / "parts.toml"; }
 
-PartsLibrary PartsLibrary::load_named(const std::filesystem::path& naming_file, std::string_view value) {
-  return load(value.empty() ? default_file() : config::resolve_named_file(naming_file, value));
+std::filesystem::path PartsLibrary::named_file(const std::filesystem::path& naming_file, std::string_view value) {
+  return value.empty() ? default_file() : config::resolve_named_file(naming_file, value);
 }
 
 std::size_t PartsLibrary::index_of(std::string_view name) const {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -72,6 +73,56 @@ TEST_F(RunRecord, SimulateRecordsProgramCommandLineScenarioAndOverrides) {
   EXPECT_EQ(j["exit_status"], 3);
   // Provenance stays out of the summary, so that the golden results do not change.
   EXPECT_THAT(slurp(out / "summary.json"), Not(HasSubstr("command_line")));
+}
+
+TEST_F(RunRecord, HashesEveryFileTheRunRead) {
+  // The scenario's arm from a robot file beside it; the controller's model from the data directory.
+  const auto file = scenario_writing_to("plain");
+  std::string text = slurp(file);
+  const std::string shipped = "model = \"puma560\"";
+  text.replace(text.find(shipped), shipped.size(), "model = \"arm.toml\"");
+  std::ofstream(file) << text;
+  const auto arm = dir_ / "arm.toml";
+  fs::copy_file(workcell::test::source_dir() + "/robots/puma560.toml", arm);
+  const auto sha256sum = [this](const fs::path& f) {
+    EXPECT_EQ(std::system(("sha256sum " + f.string() + " > " + (dir_ / "sum").string()).c_str()), 0);
+    return slurp(dir_ / "sum").substr(0, 64);
+  };
+  const auto inputs = [&] {
+    const auto r = run("simulate --quiet " + file.string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    std::map<std::string, std::string> by_name;
+    const auto j = record(dir_ / "out");
+    for (const auto& input : j["inputs"])
+      by_name[fs::path(input["path"].get<std::string>()).filename().string()] = input["sha256"];
+    return by_name;
+  };
+  const auto before = inputs();
+  EXPECT_EQ(before.size(), 2u);
+  EXPECT_EQ(before.at("arm.toml"), sha256sum(arm));
+  EXPECT_EQ(before.at("puma560-thesis.toml"), sha256sum(workcell::test::source_dir() + "/robots/puma560-thesis.toml"));
+  // A changed robot file is a changed hash, and nothing else changes.
+  std::ofstream(arm, std::ios::app) << "# edited\n";
+  const auto after = inputs();
+  EXPECT_NE(after.at("arm.toml"), before.at("arm.toml"));
+  EXPECT_EQ(after.at("arm.toml"), sha256sum(arm));
+  EXPECT_EQ(after.at("puma560-thesis.toml"), before.at("puma560-thesis.toml"));
+}
+
+TEST_F(RunRecord, HashesThePartsLibraryOfACameraRun) {
+  const auto scenario = workcell::test::source_dir() + "/scenarios/thesis-cell-camera.toml";
+  ASSERT_EQ(run("simulate --quiet " + scenario + " --out " + (dir_ / "out").string()).status, 0);
+  std::vector<std::string> names;
+  const auto j = record(dir_ / "out");
+  for (const auto& input : j["inputs"]) names.push_back(fs::path(input["path"].get<std::string>()).filename().string());
+  EXPECT_THAT(names, ::testing::Contains("parts.toml"));
+  EXPECT_THAT(names, ::testing::Contains("puma560.toml"));
+  // design reads the library of a camera cell too (a scenario is a cell file).
+  const auto r = run("design " + scenario + " --sweep --out " + (dir_ / "design").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto design = record(dir_ / "design")["inputs"];
+  ASSERT_EQ(design.size(), 1u);
+  EXPECT_EQ(fs::path(design[0]["path"].get<std::string>()).filename(), "parts.toml");
 }
 
 TEST_F(RunRecord, OverridesGetTheirOwnDefaultDirectory) {

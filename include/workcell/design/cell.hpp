@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "workcell/geometry/vector.hpp"
 
@@ -48,8 +49,9 @@ struct ControllerDelays {
 
 struct Cell {
   std::string name, description, source;
-  double belt_speed = 0.3;   // V_c, m/s
-  double camera_x = -0.79;   // m, the camera station's line
+  std::vector<std::filesystem::path> inputs;  // the parts library, when the cell reads it (run.json)
+  double belt_speed = 0.3;                    // V_c, m/s
+  double camera_x = -0.79;                    // m, the camera station's line
   double part_offset = 0.0;  // m, the part's target point downstream of the station line at the detection
   VisionTiming vision;
   Vec3 home = Vec3(0.21, 0.3, -0.1);  // m

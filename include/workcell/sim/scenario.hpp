@@ -87,6 +87,9 @@ struct OutputConfig {
 struct Scenario {
   std::string name;
   std::string source;  // file it came from
+  // Every other file the reader read, in the order first read, each once: the robot files and
+  // the parts library as resolved (run.json hashes them, docs/cli.md#runjson).
+  std::vector<std::filesystem::path> inputs;
   std::string description;
   control::ControllerConfig controller;
   PlantConfig plant;

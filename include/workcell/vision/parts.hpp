@@ -92,10 +92,10 @@ class PartsLibrary {
   static PartsLibrary from_string(std::string_view toml, const std::string& source_name);
   // data/parts.toml in the data directory (config::data_directory()).
   static std::filesystem::path default_file();
-  // The library a file names with its `parts_file` key: "" is default_file(); a path is taken
+  // The library file a file names with its `parts_file` key: "" is default_file(); a path is taken
   // from the naming file's folder (config::resolve_named_file, which throws std::invalid_argument
   // for one outside the data directory and that folder).
-  static PartsLibrary load_named(const std::filesystem::path& naming_file, std::string_view value);
+  static std::filesystem::path named_file(const std::filesystem::path& naming_file, std::string_view value);
 
   const std::vector<Part>& parts() const { return parts_; }
   // Index of the named part; throws std::invalid_argument listing the known names when absent.
