@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "exit_status.hpp"
 #include "workcell/geometry/units.hpp"
+#include "workcell/robot/answers.hpp"
 #include "workcell/robot/dynamics.hpp"
 #include "workcell/robot/kinematics.hpp"
 
@@ -63,28 +64,9 @@ Joints joint_angles(const RobotOptions& o) {
 
 robot::RobotModel load(const RobotOptions& o) { return robot::load_robot(robot::resolve_robot(o.model)); }
 
-json rows(const Eigen::MatrixXd& m) {
-  json out = json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    json row = json::array();
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    out.push_back(row);
-  }
-  return out;
-}
-
-json list(const Eigen::VectorXd& v, double scale = 1.0) {
-  json out = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i] * scale);
-  return out;
-}
-
 void print(const json& j) { fmt::print("{}\n", j.dump(2)); }
 
-void run_fk(const RobotOptions& o) {
-  const robot::Pose p = robot::Kinematics(load(o)).forward(joint_angles(o));
-  print({{"position_mm", list(p.position, 1 / units::mm)}, {"rotation", rows(p.rotation)}});
-}
+void run_fk(const RobotOptions& o) { print(robot::pose_json(robot::Kinematics(load(o)).forward(joint_angles(o)))); }
 
 void run_ik(const RobotOptions& o) {
   const robot::Kinematics kin(load(o));
@@ -93,27 +75,15 @@ void run_ik(const RobotOptions& o) {
   const auto rpy = checked(o.rpy_deg, 3, "--rpy-deg", "roll,pitch,yaw in degrees about the fixed x, y, z axes", 3600);
   const robot::Pose target =
       robot::Pose::from_xyz_rpy(Vec3(xyz[0], xyz[1], xyz[2]) * units::mm, Vec3(rpy[0], rpy[1], rpy[2]) * units::deg);
-  const robot::IkSolutions all = kin.inverse(target);
-  json solutions = json::array();
-  for (const robot::IkSolution& s : all) {
-    if (!filter.accepts(s.configuration)) continue;
-    json sol{{"config", s.configuration.code()},
-             {"q_deg", list(s.q, units::to_deg(1.0))},
-             {"within_limits", !s.joint_outside_limits.has_value()},
-             {"singularity", s.singularity.any() ? json(s.singularity.describe()) : json(nullptr)}};
-    if (s.joint_outside_limits) sol["joint_outside_limits"] = *s.joint_outside_limits + 1;
-    solutions.push_back(sol);
-  }
-  json out{{"solutions", solutions}};
-  if (all.count == 0) out["failure"] = std::string(robot::describe(all.failure));
+  const json out = robot::ik_json(kin.inverse(target), filter);
   print(out);
-  if (solutions.empty()) exit_with(ExitStatus::refused);  // no solution: said by the exit status too
+  if (out["solutions"].empty()) exit_with(ExitStatus::refused);  // no solution: said by the exit status too
 }
 
 void run_jacobian(const RobotOptions& o) {
   Eigen::MatrixXd j = robot::Kinematics(load(o)).jacobian(joint_angles(o));
   j.topRows(3) /= units::mm;  // the tool's velocity in mm/s per rad/s
-  print({{"jacobian", rows(j)}});
+  print({{"jacobian", robot::matrix_json(j)}});
 }
 
 // Friction only enters torques, so the inertia matrix does not ask the file for it.
@@ -132,11 +102,12 @@ void run_rne(const RobotOptions& o) {
   const robot::Dynamics dyn(load(o), dynamics_options(o, true));
   const Joints tau = dyn.inverse(joint_angles(o), joints_of(o.qd, "--qd-rad-s", "joint velocities in rad/s", 100),
                                  joints_of(o.qdd, "--qdd-rad-s2", "joint accelerations in rad/s^2", 1e4));
-  print({{"torque_nm", list(tau)}});
+  print({{"torque_nm", robot::vector_json(tau)}});
 }
 
 void run_inertia(const RobotOptions& o) {
-  print({{"inertia", rows(robot::Dynamics(load(o), dynamics_options(o, false)).inertia(joint_angles(o)))}});
+  print(
+      {{"inertia", robot::matrix_json(robot::Dynamics(load(o), dynamics_options(o, false)).inertia(joint_angles(o)))}});
 }
 
 void add_model(CLI::App* sub, RobotOptions& o) {

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "workcell/vision/analysis.hpp"
+#include "workcell/vision/answers.hpp"
 #include "workcell/vision/camera.hpp"
 #include "workcell/vision/image.hpp"
 #include "workcell/vision/parts.hpp"
@@ -25,31 +26,8 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 using nlohmann::json;
 
-json pair(const vision::Vec2& v) { return json::array({v.x(), v.y()}); }
-
 vision::PartsLibrary load_parts(const std::string& file) {
   return vision::PartsLibrary::load(file.empty() ? vision::PartsLibrary::default_file() : std::filesystem::path(file));
-}
-
-// theta_deg is the part's angle in the cell frame (from downstream toward the left), as render
-// takes it, for an image laid out as the camera's (docs/vision.md); the rest is in the image frame.
-json sighting_json(const vision::Sighting& s) {
-  return {{"identity", s.identity},
-          {"confidence", s.confidence},
-          {"centroid_mm", pair(s.centroid_mm)},
-          {"theta_deg", vision::image_to_belt_angle(s.theta_rad, s.symmetry_rad) * kDeg},
-          {"image_theta_deg", s.theta_rad * kDeg},
-          {"symmetry_deg", s.symmetry_rad * kDeg},
-          {"area_mm2", s.area_mm2},
-          {"principal_axis_deg", s.principal_axis_rad * kDeg},
-          {"second_moments_mm4", {{"xx", s.moments.xx}, {"xy", s.moments.xy}, {"yy", s.moments.yy}}},
-          {"bounding_mm", {{"centre", pair(s.bounding.centre_mm)}, {"size", pair(s.bounding.size_mm)}}},
-          {"circumscribing_mm",
-           {{"centre", pair(s.circumscribing.centre_mm)},
-            {"size", pair(s.circumscribing.size_mm)},
-            {"angle_deg", s.circumscribing.angle_rad * kDeg}}},
-          {"rectangle_parameters", s.parameters},
-          {"fit_score", std::isfinite(s.fit_score) ? json(s.fit_score) : json(nullptr)}};
 }
 
 struct AnalyzeOptions {
@@ -64,28 +42,18 @@ struct AnalyzeOptions {
 };
 
 void run_analyze(const AnalyzeOptions& o) {
-  // A pixel on the belt plane is between a micrometre and a metre: nan, inf and 0 are no size.
-  const auto pixel_size = [](double v) { return std::isfinite(v) && v >= 1e-3 && v <= 1e3; };
-  if (o.mm_per_px.size() != 2 || !pixel_size(o.mm_per_px[0]) || !pixel_size(o.mm_per_px[1]))
-    throw std::invalid_argument("--mm-per-px: expected two numbers X,Y in [0.001, 1000] (mm per pixel along x and y)");
+  const auto mm_per_px = vision::checked_pixel_size(o.mm_per_px, "--mm-per-px");
   auto parts = load_parts(o.parts);
-  const auto image = vision::threshold(vision::read_grey_image(o.image), o.threshold, o.part_is_bright);
+  const auto grey = vision::read_grey_image(o.image);
   vision::AnalysisConfig config;
   config.method = vision::parse_method(o.method);
   config.lut_resolution_deg = o.lut_resolution_deg;
   config.lut_parameters = o.lut_parameters;
-  vision::Analyzer analyzer(std::move(parts), {image.width(), image.height(), {o.mm_per_px[0], o.mm_per_px[1]}},
-                            config);
-  const auto result = analyzer.analyze(image);
-  json out{{"image", o.image},         {"size_px", {image.width(), image.height()}}, {"mm_per_px", o.mm_per_px},
-           {"method", o.method},       {"noise_fraction", result.noise_fraction},    {"parts", json::array()},
-           {"refusals", json::array()}};
-  for (const auto& s : result.parts) out["parts"].push_back(sighting_json(s));
-  for (const auto& r : result.refusals)
-    out["refusals"].push_back({{"reason", vision::to_string(r.reason)},
-                               {"detail", r.detail},
-                               {"centroid_mm", pair(r.centroid_mm)},
-                               {"area_mm2", r.area_mm2}});
+  const auto result =
+      vision::analyze_grey_image(grey, mm_per_px, o.threshold, o.part_is_bright, std::move(parts), config);
+  json out = vision::analysis_json(result);
+  out.update(
+      {{"image", o.image}, {"size_px", {grey.width, grey.height}}, {"mm_per_px", o.mm_per_px}, {"method", o.method}});
   fmt::print("{}\n", out.dump(2));
 }
 
@@ -132,7 +100,7 @@ void run_render(const RenderOptions& o) {
                             {"theta_deg", s.theta_rad * kDeg},
                             {"symmetry_deg", s.symmetry_rad * kDeg},
                             {"area_mm2", s.area_mm2},
-                            {"image", sighting_json(s.image)}});
+                            {"image", vision::sighting_json(s.image)}});
   for (const auto& f : r.refusals)
     out["refusals"].push_back({{"reason", vision::to_string(f.reason)}, {"detail", f.detail}});
   fmt::print("{}\n", out.dump(2));

@@ -9,4 +9,5 @@ workcell_module(robot
     counters.cpp
     differentiation.cpp
     counter_torques.cpp
-  DEPENDS workcell_config workcell_geometry Eigen3::Eigen fmt::fmt)
+    answers.cpp
+  DEPENDS workcell_config workcell_geometry Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)

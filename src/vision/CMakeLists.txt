@@ -14,5 +14,6 @@ workcell_module(vision
     critical_points.cpp
     wrist_camera.cpp
     drift.cpp
+    answers.cpp
   DEPENDS workcell_config workcell_geometry Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
-    PNG::PNG)
+    PNG::PNG nlohmann_json::nlohmann_json)
