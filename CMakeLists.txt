@@ -13,6 +13,17 @@ option(WORKCELL_WERROR "Treat compiler warnings as errors" OFF)
 option(WORKCELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WORKCELL_TESTS "Build the tests (GoogleTest; KDL and OpenCV as oracles)" ON)
 option(WORKCELL_BENCHMARKS "Build the benchmarks (Google Benchmark; KDL and OpenCV as peers)" ON)
+# The Python module (python/, docs/python.md): on by default when pybind11 and Python's headers are
+# found; given as OFF, neither is looked for.
+if(NOT DEFINED WORKCELL_PYTHON)
+  find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  set(python_found OFF)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(python_found ON)
+  endif()
+endif()
+option(WORKCELL_PYTHON "Build the Python module (pybind11)" ${python_found})
 option(WORKCELL_FUZZ "Build the fuzzers of the link decoder and the scenario reader (clang only) (scripts/fuzz)" OFF)
 
 include(cmake/Warnings.cmake)
@@ -35,6 +46,13 @@ endif()
 if(WORKCELL_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+if(WORKCELL_PYTHON)
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+endif()
+# Where the data (robots, parts) is installed, relative to the prefix; bin/workcell and the Python
+# module look for it there (include/workcell/config/data_directory.hpp, python/).
+set(WORKCELL_DATA_DIR share/workcell)
 
 # A fuzzing build instruments every module for libFuzzer's coverage, with ASan and UBSan
 # (fuzz/CMakeLists.txt, scripts/fuzz).
@@ -46,6 +64,9 @@ endif()
 # One library per module; each depends only on modules listed before it (docs/architecture.md).
 add_subdirectory(src)
 add_subdirectory(apps/workcell)
+if(WORKCELL_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(WORKCELL_TESTS)
   enable_testing()

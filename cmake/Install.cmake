@@ -3,9 +3,8 @@
 # Every path is relative to the prefix given at install time (docs/architecture.md, "Installed").
 include(CMakePackageConfigHelpers)
 
-# Fixed, not GNUInstallDirs': bin/workcell looks for its data in ../share/workcell
-# (include/workcell/config/data_directory.hpp).
-set(WORKCELL_DATA_DIR share/workcell)
+# WORKCELL_DATA_DIR (CMakeLists.txt) is fixed, not GNUInstallDirs': bin/workcell looks for its data
+# in ../share/workcell (include/workcell/config/data_directory.hpp).
 set(config_dir lib/cmake/workcell)
 
 install(TARGETS workcell RUNTIME DESTINATION bin)

@@ -35,6 +35,10 @@ function(workcell_module name)
   target_include_directories(workcell_${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
   target_link_libraries(workcell_${name} ${scope} $<BUILD_INTERFACE:workcell_options> ${ARG_DEPENDS})
   target_compile_features(workcell_${name} ${scope} cxx_std_20)  # the headers' language, for consumers
+  # The Python module is a shared object: the static libraries linked into it must be PIC.
+  if(WORKCELL_PYTHON AND ARG_SOURCES)
+    set_target_properties(workcell_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   workcell_library(workcell_${name} ${name})
 endfunction()
 
