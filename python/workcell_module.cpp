@@ -22,6 +22,7 @@
 #include "workcell/design/report.hpp"
 #include "workcell/geometry/units.hpp"
 #include "workcell/robot/answers.hpp"
+#include "workcell/robot/dynamics.hpp"
 #include "workcell/robot/kinematics.hpp"
 #include "workcell/robot/model.hpp"
 #include "workcell/sim/output.hpp"
@@ -99,11 +100,30 @@ std::array<double, N> numbers(const std::vector<double>& v, const char* what) {
   return out;
 }
 
+robot::Joints joints(const std::vector<double>& values, const char* what, double scale = 1.0) {
+  const auto v = numbers<robot::kJoints>(values, what);
+  robot::Joints q;
+  for (int i = 0; i < robot::kJoints; ++i) q[i] = v[static_cast<std::size_t>(i)] * scale;
+  return q;
+}
+
 py::object fk(const std::string& model, const std::vector<double>& q_deg) {
-  const auto q = numbers<robot::kJoints>(q_deg, "q_deg");
-  robot::Joints joints;
-  for (int i = 0; i < robot::kJoints; ++i) joints[i] = q[static_cast<std::size_t>(i)] * units::deg;
-  return to_python(robot::pose_json(kinematics(model).forward(joints)));
+  return to_python(robot::pose_json(kinematics(model).forward(joints(q_deg, "q_deg", units::deg))));
+}
+
+// Joint velocities and accelerations in rad/s and rad/s², as the CLI's --qd-rad-s and --qdd-rad-s2.
+py::object rne(const std::string& model, const std::vector<double>& q_deg, const std::vector<double>& qd_rad_s,
+               const std::vector<double>& qdd_rad_s2, double gravity_m_s2, double payload_kg, bool motor_inertia,
+               bool friction) {
+  robot::DynamicsOptions options;
+  options.gravity = gravity_m_s2;
+  options.payload.mass = payload_kg;  // a point mass at the tool frame's origin
+  options.motor_inertia = motor_inertia;
+  options.friction = friction;
+  const robot::Dynamics dynamics(robot::load_robot(robot::resolve_robot(model)), options);
+  const auto tau = dynamics.inverse(joints(q_deg, "q_deg", units::deg), joints(qd_rad_s, "qd_rad_s"),
+                                    joints(qdd_rad_s2, "qdd_rad_s2"));
+  return to_python(nlohmann::json{{"torque_nm", robot::vector_json(tau)}});
 }
 
 py::object ik(const std::string& model, const std::vector<double>& position_mm, const std::vector<double>& rpy_deg,
@@ -211,6 +231,9 @@ PYBIND11_MODULE(workcell, m) {
 
   m.def("fk", &fk, py::arg("model"), py::arg("q_deg"),
         "Forward kinematics (workcell robot fk): {position_mm, rotation} of the tool in the base frame");
+  m.def("rne", &rne, py::arg("model"), py::arg("q_deg"), py::arg("qd_rad_s"), py::arg("qdd_rad_s2"),
+        py::arg("gravity_m_s2") = 9.81, py::arg("payload_kg") = 0.0, py::arg("motor_inertia") = true,
+        py::arg("friction") = true, "Inverse dynamics (workcell robot rne): {torque_nm}");
   m.def("ik", &ik, py::arg("model"), py::arg("position_mm"), py::arg("rpy_deg"), py::arg("config") = "",
         "Inverse kinematics (workcell robot ik): {solutions: [{config, q_deg, within_limits, singularity}], failure}");
   m.def("design", &design_cell, py::arg("cell"), py::arg("spacing_mm") = py::none(),

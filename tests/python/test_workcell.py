@@ -94,6 +94,14 @@ class Robot(unittest.TestCase):
         _, expected = cli_json("robot", "fk", "--model", "puma560", "--q-deg", ",".join(map(str, self.Q_DEG)))
         self.assertEqual(workcell.fk("puma560", self.Q_DEG), expected)
 
+    def test_rne_is_the_clis(self):
+        qd, qdd = [0.5, -0.2, 0.3, 0, 0.1, 0], [1, 0.5, -1, 0, 0, 0.2]
+        _, expected = cli_json("robot", "rne", "--model", "puma560", "--q-deg", ",".join(map(str, self.Q_DEG)),
+                               "--qd-rad-s", ",".join(map(str, qd)), "--qdd-rad-s2", ",".join(map(str, qdd)),
+                               "--payload-kg", "2")
+        self.assertEqual(workcell.rne("puma560", self.Q_DEG, qd, qdd, payload_kg=2), expected)
+        self.assertNotEqual(workcell.rne("puma560", self.Q_DEG, qd, qdd), expected)  # the payload counts
+
     def test_fk_ik_round_trip(self):
         pose = workcell.fk("puma560", self.Q_DEG)
         r = pose["rotation"]
