@@ -26,5 +26,5 @@ add_executable(workcell
 )
 add_dependencies(workcell workcell_build_info)
 target_include_directories(workcell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(workcell PRIVATE workcell_options workcell_sim workcell_report workcell_robot workcell_vision workcell_design workcell_tuning workcell_experiment workcell_remote workcell_placement
+target_link_libraries(workcell PRIVATE workcell_options workcell_sim workcell_line workcell_report workcell_robot workcell_vision workcell_design workcell_tuning workcell_experiment workcell_remote workcell_placement
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json OpenSSL::Crypto)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <stdexcept>
 #include <string_view>
@@ -28,7 +29,8 @@ namespace {
 
 // What a run leaves in its directory (runtime.json: `workcell run`): a directory holding anything
 // else is not replaced.
-constexpr std::string_view kRunFiles[] = {"trace.csv", "summary.json", "report.html", "runtime.json", "run.json"};
+constexpr std::string_view kRunFiles[] = {"trace.csv",    "summary.json", "report.html",
+                                          "runtime.json", "run.json",     "parts.csv"};
 
 // The output directory without a trailing separator, so that its name and parent are its own.
 fs::path normal(const fs::path& dir) {
@@ -92,8 +94,7 @@ void check_output_directory(const fs::path& out) {
   fs::remove(probe, ec);
 }
 
-void write_run_outputs(const fs::path& out, const sim::RunResult& run, const RunRecord& record, bool quiet,
-                       const std::string& runtime_json) {
+void write_output_directory(const fs::path& out, const std::function<void(const fs::path&)>& write) {
   check_output_directory(out);
   const auto dir = normal(out);
   // Written beside the directory and renamed into place: it holds one run's complete files, or the
@@ -103,6 +104,17 @@ void write_run_outputs(const fs::path& out, const sim::RunResult& run, const Run
   fs::remove_all(fresh, ec);
   try {
     fs::create_directory(fresh);
+    write(fresh);
+    replace_directory(fresh, dir);
+  } catch (const std::exception& e) {
+    fs::remove_all(fresh, ec);
+    cannot(out, e.what());
+  }
+}
+
+void write_run_outputs(const fs::path& out, const sim::RunResult& run, const RunRecord& record, bool quiet,
+                       const std::string& runtime_json) {
+  write_output_directory(out, [&](const fs::path& fresh) {
     {
       std::ofstream trace(fresh / "trace.csv", std::ios::binary);
       sim::write_trace_csv(run.trace, trace);
@@ -113,11 +125,7 @@ void write_run_outputs(const fs::path& out, const sim::RunResult& run, const Run
     if (run.scenario.output.html_report) write_file(fresh / "report.html", report::run_report_html(run, summary));
     if (!runtime_json.empty()) write_file(fresh / "runtime.json", runtime_json);
     write_file(fresh / "run.json", run_json(record, run_exit_status(run.summary)));
-    replace_directory(fresh, dir);
-  } catch (const std::exception& e) {
-    fs::remove_all(fresh, ec);
-    cannot(out, e.what());
-  }
+  });
   if (quiet) return;
   const auto& s = run.summary;
   fmt::print("{}: {}{}\n", run.scenario.name, s.status, s.reason.empty() ? "" : " (" + s.reason + ")");

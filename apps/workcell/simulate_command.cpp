@@ -1,5 +1,9 @@
 // workcell simulate SCENARIO [--set key=value]... [--out DIR]
+// A scenario with a [line] table is a production line (docs/line.md): parts.csv and summary.json.
+#include <fmt/core.h>
+
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "commands.hpp"
@@ -7,6 +11,9 @@
 #include "options.hpp"
 #include "run_outputs.hpp"
 #include "run_record.hpp"
+#include "workcell/line/line_scenario.hpp"
+#include "workcell/line/line_simulation.hpp"
+#include "workcell/line/output.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 
@@ -21,7 +28,34 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
+// A line's outcome is its figures: parts missed are a result, not a failure, so it exits ok.
+void run_line(const SimulateOptions& o) {
+  const auto line = line::load_line_scenario(o.scenario, o.overrides);
+  const std::filesystem::path dir =
+      o.out.empty() ? default_output_directory(line.output_directory, o.overrides) : std::filesystem::path(o.out);
+  check_output_directory(dir);
+  const auto result = line::simulate_line(line);
+  const auto summary = line::line_summary_json(result);
+  write_output_directory(dir, [&](const std::filesystem::path& fresh) {
+    {
+      std::ofstream parts(fresh / "parts.csv", std::ios::binary);
+      line::write_parts_csv(result, parts);
+      if (!parts) throw std::runtime_error("cannot write " + (fresh / "parts.csv").string());
+    }
+    write_file(fresh / "summary.json", summary.dump(2) + "\n");
+    write_file(fresh / "run.json", run_json({o.scenario, o.overrides}, ExitStatus::ok));
+  });
+  if (o.quiet) return;
+  const auto& l = summary["line"];
+  fmt::print("{}: {} parts: {} served, {} missed, {} rejected; {:.3f} parts/min ({})\n", line.name,
+             l["parts_arrived"].get<int>(), l["parts_served"].get<int>(), l["parts_missed"].get<int>(),
+             l["parts_rejected"].get<int>(), l["parts_per_minute"].get<double>(),
+             summary["allocation"].get<std::string>());
+  fmt::print("  wrote {}\n", dir.string());
+}
+
 void run_simulate(const SimulateOptions& o) {
+  if (line::is_line_scenario(o.scenario)) return run_line(o);
   // Everything is checked before anything runs or is written.
   const auto scenario = sim::load_scenario(o.scenario, o.overrides);
   const std::filesystem::path dir =

@@ -1,0 +1,42 @@
+#pragma once
+// Which robot serves which part (docs/line.md, "Allocation"). Each robot's cycle for a part is
+// known beforehand (line_simulation.hpp runs it on the real controller and plant): whether it can
+// serve the part at all, by when it must be at rest for it, and when it is at rest again. The rules
+// then only compare times, so every decision is explained by those numbers.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace workcell::line {
+
+// Robot r's cycle for one part, started at rest.
+struct Candidate {
+  bool reachable = false;
+  std::string refusal;     // why not, when not reachable
+  double need_time = 0.0;  // s: the robot must be at rest by then (its first move of the cycle)
+  double done_time = 0.0;  // s: back at rest
+};
+
+enum class Rule {
+  first_come,   // the first robot along the belt that can serve it takes it; the rest pass downstream
+  fixed_share,  // robot k of n takes parts k, k + n, k + 2n, ... (of those offered); no other robot
+  balanced,     // the plan of most parts served over the next parts; ties go to the robot furthest downstream
+};
+const char* to_string(Rule rule);
+
+struct Decision {
+  std::optional<int> robot;  // index into the robots, upstream first; none: missed
+  std::string reason;
+};
+
+struct AllocationSettings {
+  Rule rule = Rule::first_come;
+  int lookahead = 6;  // balanced: how many parts (this one included) each decision plans over
+};
+
+// candidates[p][r]: part p (offered in arrival order) with robot r (upstream first); robot_names
+// for the reasons. Returns one decision per part.
+std::vector<Decision> allocate(const std::vector<std::vector<Candidate>>& candidates,
+                               const std::vector<std::string>& robot_names, const AllocationSettings& settings);
+
+}  // namespace workcell::line
