@@ -71,14 +71,16 @@ Decision balanced(const Candidates& candidates, std::size_t p, std::vector<doubl
   const int skip_score = most_served(candidates, p + 1, lookahead - 1, free_at);
   std::optional<std::size_t> chosen;
   int chosen_score = -1;
-  // Downstream first, so that on a tie the robot furthest downstream takes the part.
-  for (std::size_t r = part.size(); r-- > 0;) {
+  // On a tie, the robot back at rest first takes the part (the upstream one of equals): it frees
+  // the most time for the parts past the horizon.
+  for (std::size_t r = 0; r < part.size(); ++r) {
     if (!can_serve(part[r], free_at[r])) continue;
     const double before = free_at[r];
     free_at[r] = part[r].done_time;
     const int score = 1 + most_served(candidates, p + 1, lookahead - 1, free_at);
     free_at[r] = before;
-    if (score > chosen_score) chosen = r, chosen_score = score;
+    if (score > chosen_score || (score == chosen_score && part[r].done_time < part[*chosen].done_time))
+      chosen = r, chosen_score = score;
   }
   const int horizon = std::min<int>(lookahead, static_cast<int>(candidates.size() - p));
   if (!chosen) return {std::nullopt, "no robot could: " + why_none(part, free_at, names, part.size())};

@@ -47,19 +47,4 @@ bool ObjectQueue::remove(int id, Outcome outcome, std::string reason, double tim
   return true;
 }
 
-int ObjectQueue::remove_passed(double limit, const std::string& reason, double time, std::uint64_t reading) {
-  int removed = 0;
-  for (auto it = entries_.begin(); it != entries_.end();) {
-    const double at = position(*it, reading);
-    if (at > limit) {
-      departures_.push_back({*it, Outcome::missed, reason, time, at});
-      it = entries_.erase(it);
-      ++removed;
-    } else {
-      ++it;
-    }
-  }
-  return removed;
-}
-
 }  // namespace workcell::line

@@ -111,7 +111,7 @@ std::vector<std::string> docs(std::initializer_list<const char*> names) {
 }
 
 TEST(DocsCoverage, EveryKeyOfTheShippedScenariosIsInScenarioMd) {
-  const auto scenario = docs({"scenario.md"});
+  const auto scenario = docs({"scenario.md", "line.md"});  // line.md: the line scenarios' keys
   for (const auto& key : keys_of("scenarios")) EXPECT_TRUE(documented(scenario, key)) << key;
 }
 

@@ -14,6 +14,7 @@
 #include "workcell/design/cell.hpp"
 #include "workcell/design/report.hpp"
 #include "workcell/geometry/units.hpp"
+#include "workcell/line/line_scenario.hpp"
 #include "workcell/sim/scenario.hpp"
 
 using namespace workcell;
@@ -66,7 +67,7 @@ std::string slurp(const std::filesystem::path& p) {
 std::vector<std::filesystem::path> scenario_files() {
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(workcell::test::source_dir() + "/scenarios"))
-    if (e.path().extension() == ".toml") files.push_back(e.path());
+    if (e.path().extension() == ".toml" && !workcell::line::is_line_scenario(e.path())) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }

@@ -11,6 +11,7 @@
 #include "support/paths.hpp"
 #include "test_scenarios.hpp"
 #include "workcell/config/reader.hpp"
+#include "workcell/line/line_scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 
 using namespace workcell::sim;
@@ -54,7 +55,8 @@ std::string error_after(const std::string& pattern, const std::string& replaceme
 TEST(Scenario, EveryShippedScenarioLoads) {
   int n = 0;
   for (const auto& f : std::filesystem::directory_iterator(workcell::test::source_dir() + "/scenarios")) {
-    if (f.path().extension() != ".toml") continue;
+    // A line scenario is line/'s (tests/line).
+    if (f.path().extension() != ".toml" || workcell::line::is_line_scenario(f.path())) continue;
     EXPECT_NO_THROW(load_scenario(f.path())) << f.path();
     ++n;
   }

@@ -20,7 +20,7 @@ struct Candidate {
 enum class Rule {
   first_come,   // the first robot along the belt that can serve it takes it; the rest pass downstream
   fixed_share,  // robot k of n takes parts k, k + n, k + 2n, ... (of those offered); no other robot
-  balanced,     // the plan of most parts served over the next parts; ties go to the robot furthest downstream
+  balanced,     // the plan of most parts served over the next parts; on a tie, the robot back at rest first
 };
 const char* to_string(Rule rule);
 

@@ -59,10 +59,6 @@ class ObjectQueue {
   const QueueEntry* find(int id) const;
   // Takes the entry out with its outcome; false when it is not in the queue.
   bool remove(int id, Outcome outcome, std::string reason, double time, std::uint64_t reading);
-  // Every entry now downstream of `limit` (m, belt frame) leaves as missed, with `reason` and the
-  // limit; returns how many left.
-  int remove_passed(double limit, const std::string& reason, double time, std::uint64_t reading);
-
   const std::vector<QueueEntry>& entries() const { return entries_; }
   const std::vector<Departure>& departures() const { return departures_; }
   const EncoderCounter& counter() const { return counter_; }

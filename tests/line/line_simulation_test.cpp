@@ -1,0 +1,107 @@
+#include "workcell/line/line_simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "support/paths.hpp"
+#include "workcell/line/output.hpp"
+
+namespace workcell::line {
+namespace {
+
+LineScenario scenario(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  return load_line_scenario(test::source_dir() + "/scenarios/" + name, overrides);
+}
+
+std::string parts_csv(const LineResult& result) {
+  std::ostringstream out;
+  write_parts_csv(result, out);
+  return out.str();
+}
+
+int count(const LineResult& result, Outcome outcome) {
+  return static_cast<int>(
+      std::count_if(result.parts.begin(), result.parts.end(), [&](const auto& p) { return p.outcome == outcome; }));
+}
+
+// `workcell design` on the thesis cell, scheme 1: parts closer than 1583 mm are missed.
+TEST(LineSimulation, OneRobotServesEveryPartAboveDesignsSpacingAndEveryOtherBelow) {
+  const auto above = simulate_line(scenario("line-one-robot.toml", {"line.stream.parts=4"}));
+  EXPECT_EQ(count(above, Outcome::served), 4);
+  const auto below =
+      simulate_line(scenario("line-one-robot.toml", {"line.stream.parts=4", "line.stream.spacing_mm=1500"}));
+  ASSERT_EQ(below.parts.size(), 4u);
+  EXPECT_EQ(below.parts[0].outcome, Outcome::served);
+  EXPECT_EQ(below.parts[1].outcome, Outcome::missed);
+  EXPECT_NE(below.parts[1].reason.find("no robot could: puma busy until"), std::string::npos) << below.parts[1].reason;
+  EXPECT_EQ(below.parts[2].outcome, Outcome::served);
+}
+
+TEST(LineSimulation, TheRobotsCycleIsTheSinglePartCycleShiftedToTheLinesTime) {
+  const auto line = scenario("line-one-robot.toml", {"line.stream.parts=2"});
+  const auto result = simulate_line(line);
+  const auto& first = result.parts[0];
+  const auto& second = result.parts[1];
+  ASSERT_TRUE(first.sync_start && second.sync_start);
+  // The same part 16 s later: its cycle is the same within a sample (the detection's phase).
+  EXPECT_NEAR(*second.sync_start - *first.sync_start, 16.0, line.robots[0].cell.controller.timing.sample_period);
+  EXPECT_NEAR(*second.back_at_rest - *second.detection, *first.back_at_rest - *first.detection, 0.03);
+  EXPECT_GT(*first.sync_end - *first.sync_start, line.robots[0].work_time);
+}
+
+TEST(LineSimulation, EveryPartIsAccountedForWithItsReason) {
+  const auto result = simulate_line(scenario("line-mixed-types.toml", {"line.stream.parts=16"}));
+  ASSERT_EQ(result.parts.size(), 16u);
+  const int served = count(result, Outcome::served), missed = count(result, Outcome::missed),
+            rejected = count(result, Outcome::rejected);
+  EXPECT_EQ(served + missed + rejected, 16);
+  EXPECT_GT(served, 0);
+  EXPECT_GT(rejected, 0);  // the gear
+  for (const auto& p : result.parts) {
+    EXPECT_FALSE(p.reason.empty()) << p.part.id;
+    EXPECT_EQ(p.outcome == Outcome::served, p.robot.has_value()) << p.part.id;
+    if (p.part.type == "gear") {
+      EXPECT_EQ(p.outcome, Outcome::rejected);
+    }
+    if (p.outcome == Outcome::missed) {
+      EXPECT_NE(p.reason.find("passed the last window's end (2700 mm)"), std::string::npos);
+    }
+  }
+  int robot_served = 0;
+  for (const auto& r : result.robots) robot_served += r.parts_served;
+  EXPECT_EQ(robot_served, served);
+}
+
+TEST(LineSimulation, TheSameSeedGivesByteIdenticalRecordsAndAnotherSeedOthers) {
+  const std::vector<std::string> small = {"line.stream.parts=8"};
+  const auto once = parts_csv(simulate_line(scenario("line-mixed-types.toml", small)));
+  EXPECT_EQ(once, parts_csv(simulate_line(scenario("line-mixed-types.toml", small))));
+  EXPECT_NE(once,
+            parts_csv(simulate_line(scenario("line-mixed-types.toml", {"line.stream.parts=8", "line.stream.seed=8"}))));
+}
+
+TEST(LineSimulation, TheQueueTracksPartsAcrossTheEncoderCountersWrap) {
+  // A 16-bit counter wraps every 6.55 m of belt: the parts pass it on their way.
+  const std::vector<std::string> plain = {"line.stream.parts=3"};
+  const std::vector<std::string> wrapping = {"line.stream.parts=3", "line.encoder_bits=16",
+                                             "line.encoder_start_count=60000"};
+  EXPECT_EQ(parts_csv(simulate_line(scenario("line-one-robot.toml", plain))),
+            parts_csv(simulate_line(scenario("line-one-robot.toml", wrapping))));
+}
+
+TEST(LineSimulation, BalancedServesAtLeastAsManyAsFirstComeOnTwoRobots) {
+  const std::vector<std::string> small = {"line.stream.parts=10"};
+  auto balanced = small, first = small;
+  first.push_back("line.allocation=first-come");
+  const auto b = simulate_line(scenario("line-two-robots-balanced.toml", balanced));
+  const auto f = simulate_line(scenario("line-two-robots-balanced.toml", first));
+  const auto one =
+      simulate_line(scenario("line-one-robot.toml", {"line.stream.parts=10", "line.stream.spacing_mm=800"}));
+  EXPECT_GE(count(b, Outcome::served), count(f, Outcome::served));
+  EXPECT_GT(count(b, Outcome::served), count(one, Outcome::served));
+  EXPECT_EQ(count(one, Outcome::served), 5);  // every other part at 800 mm
+}
+
+}  // namespace
+}  // namespace workcell::line
