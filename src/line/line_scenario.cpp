@@ -152,11 +152,17 @@ LineScenario read(config::Document& doc) {
   line.encoder_bits = static_cast<int>(l.integer_or("encoder_bits", 32, 8, 63));
   line.encoder_start_count = l.integer_or("encoder_start_count", 0, 0, std::numeric_limits<std::int64_t>::max());
   const auto parts_file = l.string_or("parts_file", "");
-  try {
-    line.parts =
-        std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load_named(line.source, parts_file));
-  } catch (const std::invalid_argument& e) {
-    l.fail("parts_file", e.what());
+  if (line_cell && line_cell->plant.parts) {
+    // The camera renders and recognises its cell's library: the types are that library's.
+    line.parts = line_cell->plant.parts;
+    if (l.has("parts_file")) l.fail("parts_file", "the cell's camera sees its own vision.parts_file's parts");
+  } else {
+    try {
+      line.parts =
+          std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load_named(line.source, parts_file));
+    } catch (const std::invalid_argument& e) {
+      l.fail("parts_file", e.what());
+    }
   }
   auto robot_tables = l.tables("robot");
   if (robot_tables.empty() || robot_tables.size() > kMaxRobots)

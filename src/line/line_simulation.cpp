@@ -152,7 +152,6 @@ PlacedCycle place_cycle(const LineScenario& line, const LineRobot& robot, const 
   w.start_x = camera.station_x + camera.detector_offset - w.leading_extent - v * local_arrival;
   // A robot downstream waits for the part to come: its run is longer by that travel.
   s.simulation.max_time += local_arrival + robot.base / v;
-  s.output.html_report = false;
   return placed;
 }
 

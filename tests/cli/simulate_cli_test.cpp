@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -47,6 +48,28 @@ TEST_F(SimulateCli, WritesTraceSummaryAndReport) {
   EXPECT_THAT(html, HasSubstr("<svg"));
   EXPECT_THAT(html, HasSubstr("Synchronisation error"));
   EXPECT_THAT(html, HasSubstr("thesis-cell-100"));
+}
+
+TEST_F(SimulateCli, ALineScenarioWritesPartsSummaryAndRunRecord) {
+  const auto r = run("simulate " + scenario("line-one-robot") + " --set line.stream.parts=3 --out " + out_.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("line-one-robot: 3 parts: 3 served, 0 missed, 0 rejected"));
+  const auto parts = slurp(out_ / "parts.csv");
+  EXPECT_EQ(std::count(parts.begin(), parts.end(), '\n'), 4);
+  EXPECT_THAT(parts, HasSubstr(",puma,"));
+  const auto summary = nlohmann::json::parse(slurp(out_ / "summary.json"));
+  EXPECT_EQ(summary["line"]["parts_served"], 3);
+  EXPECT_EQ(summary["robots"][0]["parts_served"], 3);
+  EXPECT_EQ(nlohmann::json::parse(slurp(out_ / "run.json"))["exit_status"], 0);
+  EXPECT_FALSE(fs::exists(out_ / "trace.csv"));
+}
+
+TEST_F(SimulateCli, ALineWithARobotOffTheBeltIsRefusedWithFileLineAndKey) {
+  const auto file = scenario("line-two-robots-balanced");
+  const auto r = run("simulate " + file + " --set line.belt_length_mm=2000 --out " + out_.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(file + ":26: line.robot[1].base_mm: its window [1470, 2700] mm lies outside the belt"));
+  EXPECT_FALSE(fs::exists(out_));
 }
 
 TEST_F(SimulateCli, SetOverridesAScenarioKey) {
