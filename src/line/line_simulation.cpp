@@ -157,7 +157,7 @@ PlacedCycle place_cycle(const LineScenario& line, const LineRobot& robot, const 
 
 LineResult simulate_line(const LineScenario& line) {
   LineResult result;
-  result.scenario = &line;
+  result.scenario = line;
   const auto stream = generate_stream(line.stream, line.belt_speed());
   const std::size_t robots = line.robots.size();
   std::vector<std::string> names;

@@ -30,7 +30,7 @@ double num(double v) { return std::isfinite(v) ? std::round(v * 1e6) / 1e6 : v; 
 void write_parts_csv(const LineResult& result, std::ostream& out) {
   out << "id,type,lateral_mm,theta_deg,arrival_s,detection_s,observation_s,robot,interception_s,sync_start_s,"
          "sync_end_s,back_at_rest_s,sync_error_rms_mm,sync_error_max_mm,left_queue_s,outcome,reason\n";
-  const auto& robots = result.scenario->robots;
+  const auto& robots = result.scenario.robots;
   for (const auto& r : result.parts) {
     const auto robot = r.robot ? robots[static_cast<std::size_t>(*r.robot)].name : std::string();
     out << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{},{},{},{},{:.4f},{},{}\n", r.part.id,
@@ -43,7 +43,7 @@ void write_parts_csv(const LineResult& result, std::ostream& out) {
 }
 
 nlohmann::ordered_json line_summary_json(const LineResult& result) {
-  const auto& line = *result.scenario;
+  const auto& line = result.scenario;
   nlohmann::ordered_json j;
   j["scenario"] = line.name;
   j["source"] = line.source;

@@ -33,7 +33,7 @@ struct RobotFigures {
 };
 
 struct LineResult {
-  const LineScenario* scenario = nullptr;
+  LineScenario scenario;          // what ran
   std::vector<PartRecord> parts;  // in arrival order
   std::vector<RobotFigures> robots;
   double duration = 0.0;  // s, from t = 0 to the last part leaving the queue or robot at rest
