@@ -23,6 +23,7 @@ struct Cycle {
   Candidate candidate;
   std::optional<double> detection, observation, interception, sync_start, sync_end, back_at_rest;
   std::optional<double> sync_error_rms, sync_error_max;
+  std::optional<std::array<double, 6>> peak_torques;  // N·m
 };
 
 std::optional<double> shifted(const std::optional<double>& t, double offset) {
@@ -41,6 +42,7 @@ Cycle run_cycle(const LineScenario& line, const LineRobot& robot, const StreamPa
   c.sync_end = shifted(s.sync_end_time, offset);
   if (s.detect_time && s.cycle_time) c.back_at_rest = *s.detect_time + *s.cycle_time + offset;
   if (s.sync_error) c.sync_error_rms = s.sync_error->rms, c.sync_error_max = s.sync_error->max;
+  if (s.torques) c.peak_torques = s.torques->peak;
   auto& k = c.candidate;
   if (s.status != "ok" && s.status != "degraded") {
     k.refusal = s.status + (s.reason.empty() ? "" : ": " + s.reason);
@@ -224,6 +226,12 @@ LineResult simulate_line(const LineScenario& line) {
     figures.busy += c.candidate.done_time - c.candidate.need_time;
     figures.synchronised += *c.sync_end - *c.sync_start;
     figures.returning += *c.back_at_rest - *c.sync_end;
+    figures.sync_error_max = std::max(figures.sync_error_max, c.sync_error_max.value_or(0.0));
+    if (c.peak_torques) {
+      auto& peak = figures.peak_torques;
+      if (!peak) peak.emplace();
+      for (std::size_t j = 0; j < peak->size(); ++j) (*peak)[j] = std::max((*peak)[j], std::abs((*c.peak_torques)[j]));
+    }
   }
   result.queue_peak = replay_queue(line, result.parts);
   for (const auto& r : result.parts)

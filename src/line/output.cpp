@@ -58,6 +58,11 @@ nlohmann::ordered_json line_summary_json(const LineResult& result) {
     const auto& r = line.robots[i];
     const auto& f = result.robots[i];
     busy += f.busy;
+    auto torques = nlohmann::ordered_json(nullptr);
+    if (f.peak_torques) {
+      torques = nlohmann::ordered_json::array();
+      for (double t : *f.peak_torques) torques.push_back(num(t));
+    }
     robots.push_back({{"name", r.name},
                       {"base_mm", num(r.base * 1e3)},
                       {"window_mm", {num(r.window_start() * 1e3), num(r.window_end() * 1e3)}},
@@ -66,7 +71,9 @@ nlohmann::ordered_json line_summary_json(const LineResult& result) {
                       {"busy_fraction", fraction(f.busy)},
                       {"synchronised_fraction", fraction(f.synchronised)},
                       {"returning_fraction", fraction(f.returning)},
-                      {"idle_fraction", fraction(duration - f.busy)}});
+                      {"idle_fraction", fraction(duration - f.busy)},
+                      {"sync_error_max_mm", num(f.sync_error_max * 1e3)},
+                      {"peak_joint_torques_nm", torques}});
   }
   const int arrived = static_cast<int>(result.parts.size());
   j["line"] = {

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "support/paths.hpp"
 #include "workcell/line/output.hpp"
+#include "workcell/sim/simulation.hpp"
 
 namespace workcell::line {
 namespace {
@@ -48,6 +50,19 @@ TEST(LineSimulation, TheRobotsCycleIsTheSinglePartCycleShiftedToTheLinesTime) {
   EXPECT_NEAR(*second.sync_start - *first.sync_start, 16.0, line.robots[0].cell.controller.timing.sample_period);
   EXPECT_NEAR(*second.back_at_rest - *second.detection, *first.back_at_rest - *first.detection, 0.03);
   EXPECT_GT(*first.sync_end - *first.sync_start, line.robots[0].work_time);
+}
+
+TEST(LineSimulation, ARobotsPeakTorquesAndErrorAreThoseOfItsCycles) {
+  const auto line = scenario("line-one-robot.toml", {"line.stream.parts=1"});
+  const auto result = simulate_line(line);
+  const auto& part = result.parts.front().part;
+  const auto alone = sim::simulate(place_cycle(line, line.robots.front(), part).scenario).summary;
+  ASSERT_TRUE(alone.torques && alone.sync_error);
+  const auto& figures = result.robots.front();
+  ASSERT_TRUE(figures.peak_torques);
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ((*figures.peak_torques)[j], std::abs(alone.torques->peak[j])) << j;
+  EXPECT_EQ(figures.sync_error_max, alone.sync_error->max);
+  EXPECT_GT(figures.sync_error_max, 0.0);
 }
 
 TEST(LineSimulation, EveryPartIsAccountedForWithItsReason) {

@@ -3,6 +3,7 @@
 // robot's cycles on the real controller and simulated plant. Each robot serves one part at a time
 // and goes back to rest between parts, as the thesis's cycle does; which robot a part goes to is
 // the allocation rule's, from each robot's own cycle for that part (allocation.hpp).
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,9 +28,12 @@ struct PartRecord {
 
 struct RobotFigures {
   int parts_served = 0;
-  double busy = 0.0;          // s from each cycle's first move to back at rest
-  double synchronised = 0.0;  // s
-  double returning = 0.0;     // s from synchronisation end to back at rest
+  double busy = 0.0;            // s from each cycle's first move to back at rest
+  double synchronised = 0.0;    // s
+  double returning = 0.0;       // s from synchronisation end to back at rest
+  double sync_error_max = 0.0;  // m, the largest |e| of its parts' synchronisations
+  // The largest |τ| per joint over its cycles, N·m (4.4.2); PUMA arms with counters only.
+  std::optional<std::array<double, 6>> peak_torques;
 };
 
 struct LineResult {
