@@ -65,6 +65,28 @@ TEST(LineSimulation, ARobotsPeakTorquesAndErrorAreThoseOfItsCycles) {
   EXPECT_GT(figures.sync_error_max, 0.0);
 }
 
+TEST(LineSimulation, APartDetectedWhileTheCameraAnalysesTheOneBeforeIsRejected) {
+  // Parts 0.5 s apart; the camera needs about 1 s for each (its frames and analysis).
+  const auto result =
+      simulate_line(scenario("line-one-robot.toml", {"line.stream.parts=4", "line.stream.spacing_mm=50"}));
+  ASSERT_EQ(result.parts.size(), 4u);
+  const auto& first = result.parts[0];
+  ASSERT_TRUE(first.observation);
+  EXPECT_EQ(first.outcome, Outcome::served);
+  for (std::size_t i = 1; i < 4; ++i) {
+    const auto& p = result.parts[i];
+    if (*p.detection < *first.observation) {
+      EXPECT_EQ(p.outcome, Outcome::rejected) << i;
+      EXPECT_NE(p.reason.find("vision: the camera was analysing part 1 until"), std::string::npos) << p.reason;
+    } else {
+      EXPECT_EQ(p.outcome, Outcome::missed) << i;  // analysed, but the robot is busy with part 1
+    }
+  }
+  EXPECT_EQ(result.parts[1].outcome, Outcome::rejected);
+  EXPECT_EQ(result.parts[3].outcome, Outcome::missed);
+  EXPECT_GE(result.queue_peak, 2);  // part 1 and the missed part 4 in the queue at once
+}
+
 TEST(LineSimulation, EveryPartIsAccountedForWithItsReason) {
   const auto result = simulate_line(scenario("line-mixed-types.toml", {"line.stream.parts=16"}));
   ASSERT_EQ(result.parts.size(), 16u);
