@@ -43,7 +43,7 @@ void run_line(const SimulateOptions& o) {
       if (!parts) throw std::runtime_error("cannot write " + (fresh / "parts.csv").string());
     }
     write_file(fresh / "summary.json", summary.dump(2) + "\n");
-    write_file(fresh / "run.json", run_json({o.scenario, o.overrides}, ExitStatus::ok));
+    write_file(fresh / "run.json", run_json({o.scenario, o.overrides, line.inputs}, ExitStatus::ok));
   });
   if (o.quiet) return;
   const auto& l = summary["line"];

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "workcell/config/data_directory.hpp"
@@ -158,8 +159,9 @@ LineScenario read(config::Document& doc) {
     if (l.has("parts_file")) l.fail("parts_file", "the cell's camera sees its own vision.parts_file's parts");
   } else {
     try {
-      line.parts =
-          std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load_named(line.source, parts_file));
+      const auto file = vision::PartsLibrary::named_file(line.source, parts_file);
+      line.inputs.push_back(file);
+      line.parts = std::make_shared<const vision::PartsLibrary>(vision::PartsLibrary::load(file));
     } catch (const std::invalid_argument& e) {
       l.fail("parts_file", e.what());
     }
@@ -178,6 +180,14 @@ LineScenario read(config::Document& doc) {
   else
     l.ignore({"stream"});
   if (cells_read && !line.robots.empty()) check_robots(robot_tables, line);
+  // The cell files and what they read, once each, for run.json.
+  const auto note = [&](const std::filesystem::path& f) {
+    if (std::find(line.inputs.begin(), line.inputs.end(), f) == line.inputs.end()) line.inputs.push_back(f);
+  };
+  for (const auto& r : line.robots) {
+    note(r.cell.source);
+    for (const auto& f : r.cell.inputs) note(f);
+  }
   doc.finish();
   return line;
 }

@@ -60,7 +60,12 @@ TEST_F(SimulateCli, ALineScenarioWritesPartsSummaryAndRunRecord) {
   const auto summary = nlohmann::json::parse(slurp(out_ / "summary.json"));
   EXPECT_EQ(summary["line"]["parts_served"], 3);
   EXPECT_EQ(summary["robots"][0]["parts_served"], 3);
-  EXPECT_EQ(nlohmann::json::parse(slurp(out_ / "run.json"))["exit_status"], 0);
+  const auto record = nlohmann::json::parse(slurp(out_ / "run.json"));
+  EXPECT_EQ(record["exit_status"], 0);
+  // The robot's cell file and the robot files it names are hashed too.
+  std::vector<std::string> read;
+  for (const auto& input : record["inputs"]) read.push_back(fs::path(input["path"].get<std::string>()).filename());
+  EXPECT_THAT(read, testing::IsSupersetOf({"thesis-cell-100.toml", "puma560.toml", "puma560-thesis.toml"}));
   EXPECT_FALSE(fs::exists(out_ / "trace.csv"));
 }
 

@@ -40,6 +40,7 @@ struct LineScenario {
   int encoder_bits = 32;                              // the object queue's encoder counter
   std::int64_t encoder_start_count = 0;               // its reading at t = 0
   std::string output_directory;
+  std::vector<std::filesystem::path> inputs;  // the files read besides this one: cells, robots, parts (run.json)
   double belt_speed() const { return robots.front().cell.plant.conveyor.nominal_speed; }
 };
 
