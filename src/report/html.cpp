@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <stdexcept>
 
 #include "charting_library.hpp"
@@ -36,11 +37,18 @@ std::string numbers_json(const std::vector<double>& v, std::size_t n) {
   return out + "]";
 }
 
+// Labels are written for gnuplot's enhanced text (r_{im}, V_{r}); the canvas draws plain text.
+std::string plain_text(const std::string& label) {
+  static const std::regex markup(R"(([_^])\{([^}]*)\})");
+  return std::regex_replace(label, markup, "$1$2");
+}
+
 std::string series_json(const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
                         std::string_view colour, std::string_view dash, bool lines, bool points) {
   const auto n = std::min(x.size(), y.size());
   return fmt::format(R"({{"title":{},"colour":"{}","dash":"{}","lines":{},"points":{},"x":{},"y":{}}})",
-                     nlohmann::json(title).dump(), colour, dash, lines, points, numbers_json(x, n), numbers_json(y, n));
+                     nlohmann::json(plain_text(title)).dump(), colour, dash, lines, points, numbers_json(x, n),
+                     numbers_json(y, n));
 }
 
 std::string_view canvas_dash(Marker::Kind kind) {
@@ -72,10 +80,10 @@ std::string plot_json(const Figure& f) {
       series += series_json(m.title.empty() ? "0" : m.title, {lo, hi}, {m.y, m.y}, marker_colour(m.kind),
                             canvas_dash(m.kind), true, false);
     }
-  const std::string json =
-      fmt::format(R"({{"title":{},"x_label":{},"y_label":{},"height":{},"y_categories":{},"series":[{}]}})",
-                  nlohmann::json(f.title).dump(), nlohmann::json(f.x_label).dump(), nlohmann::json(f.y_label).dump(),
-                  f.height, nlohmann::json(f.y_categories).dump(), series);
+  const std::string json = fmt::format(
+      R"({{"title":{},"x_label":{},"y_label":{},"height":{},"y_categories":{},"series":[{}]}})",
+      nlohmann::json(plain_text(f.title)).dump(), nlohmann::json(plain_text(f.x_label)).dump(),
+      nlohmann::json(plain_text(f.y_label)).dump(), f.height, nlohmann::json(f.y_categories).dump(), series);
   // Inside <script>, "</" would end the element; "<\/" is the same JSON.
   std::string out;
   for (std::size_t i = 0; i < json.size(); ++i) {
