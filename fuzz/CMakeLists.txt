@@ -1,5 +1,5 @@
 # The link decoder's fuzzer and the generator of its seed corpus, and the fuzzers of the scenario,
-# cell and robot readers and of the image decoders (scripts/fuzz). The link's two are built from
+# cell, robot and line readers and of the image decoders (scripts/fuzz). The link's two are built from
 # the codec's own sources rather than workcell_link: only the codec is instrumented, and neither
 # needs the modules below link (the codec uses their headers only).
 find_package(ZLIB REQUIRED)
@@ -17,7 +17,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_link_libraries(link_decode_fuzz PRIVATE workcell_options workcell_geometry ZLIB::ZLIB fmt::fmt)
   # The readers' and decoders' fuzzers: the modules they use are instrumented with them (the
   # top-level CMakeLists.txt compiles everything with -fsanitize=fuzzer-no-link when WORKCELL_FUZZ is on).
-  foreach(reader scenario cell robot image)
+  foreach(reader scenario cell robot image line)
     add_executable(${reader}_fuzz ${reader}_fuzz.cpp)
     target_compile_definitions(${reader}_fuzz PRIVATE WORKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_compile_options(${reader}_fuzz PRIVATE ${fuzz_flags})
@@ -27,6 +27,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_link_libraries(cell_fuzz PRIVATE workcell_options workcell_design)
   target_link_libraries(robot_fuzz PRIVATE workcell_options workcell_robot)
   target_link_libraries(image_fuzz PRIVATE workcell_options workcell_vision)
+  target_link_libraries(line_fuzz PRIVATE workcell_options workcell_line)
 else()
   message(STATUS "the fuzzers need clang's libFuzzer: configure with CMAKE_CXX_COMPILER=clang++ (scripts/fuzz)")
 endif()

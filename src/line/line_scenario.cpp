@@ -208,4 +208,9 @@ LineScenario load_line_scenario(const std::filesystem::path& file, const std::ve
   return read(doc);
 }
 
+LineScenario parse_line_scenario(std::string_view text, const std::string& source_name) {
+  auto doc = config::Document::from_string(text, source_name);
+  return read(doc);
+}
+
 }  // namespace workcell::line

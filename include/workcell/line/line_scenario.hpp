@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "workcell/line/allocation.hpp"
@@ -50,5 +51,7 @@ bool is_line_scenario(const std::filesystem::path& file);
 // Reads and checks a line scenario and the robots' cell files; `overrides` are the CLI's --set on
 // the line file. Throws config::Error listing every problem with file, line and key.
 LineScenario load_line_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+// The same from text; the cell files it names are resolved from `source_name`'s folder.
+LineScenario parse_line_scenario(std::string_view text, const std::string& source_name);
 
 }  // namespace workcell::line
