@@ -178,7 +178,8 @@ void Analyzer::identify(const Blob& blob, Sighting& s) {
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const double expected = parts[k].area_mm2() * magnification_[k] * magnification_[k];
     if (std::abs(s.area_mm2 / expected - 1) > config_.area_tolerance) continue;
-    const PoseFit fit = fit_pose(models_[k], samples_, s.centroid_mm, magnification_[k], scale, config_.fit);
+    const PoseFit fit =
+        fit_pose(models_[k], samples_, s.centroid_mm, s.principal_axis_rad, magnification_[k], scale, config_.fit);
     fitted.push_back(
         {k, fit, fit.score <= config_.unknown_score && fit.inlier_fraction >= config_.min_inlier_fraction});
   }

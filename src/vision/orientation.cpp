@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace workcell::vision {
@@ -77,6 +78,11 @@ ParameterTable::Match ParameterTable::match(const RectangleParameters& measured,
 
 // ---- (b) contour fitting ----
 
+// How far a silhouette's principal axis strays from the part's, times the axis's distinctness:
+// at most 0.9° over the accuracy test's 7,000 poses (13° for the T-piece, distinctness 0.068);
+// the coarse search covers twice that around the axis.
+constexpr double kAxisStray_rad = 2 * std::numbers::pi / 180;
+
 ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
     : part_(&part), per_cell_(1 / cell_mm), band_mm_(band_mm) {
   Vec2 lo = Vec2::Constant(INFINITY);
@@ -136,14 +142,31 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
         if (dist < std::abs(cell)) cell = std::copysign(dist, cell);
       }
   }
+  // The second moments about the centroid, by Green's theorem over the true outline.
+  double xx = 0, yy = 0, xy = 0;
+  for (const auto& s : part.boundary()) {
+    const Vec2& a = s.a;
+    const Vec2& b = s.b;
+    const double w = a.x() * b.y() - b.x() * a.y();
+    xx += w * (a.x() * a.x() + a.x() * b.x() + b.x() * b.x()) / 12;
+    yy += w * (a.y() * a.y() + a.y() * b.y() + b.y() * b.y()) / 12;
+    xy += w * (a.x() * b.y() + 2 * a.x() * a.y() + 2 * b.x() * b.y() + b.x() * a.y()) / 24;
+  }
+  principal_axis_ = {wrap_angle(0.5 * std::atan2(2 * xy, xx - yy), std::numbers::pi),
+                     std::hypot(xx - yy, 2 * xy) / (xx + yy)};
 }
 
 namespace {
 
+// One sample against a pose. The sample lies within half a pixel of the outline along its line, so
+// its error there is σ = pixel / √12; projected on the outline's normal n it is σ / |n · line|,
+// floored at 0.3 (grazing lines say little). With the model's slope m (the normal's direction, not
+// of unit length) that is σ_n² = σ² · max(0.09 m², (m · line)²) / m²: no root, one quotient.
 struct Residual {
-  double d;     // signed distance in the image (mm)
-  double inv;   // 1 / (its standard error along the sampling line, projected on the normal)
-  Vec2 normal;  // outward normal in the image
+  double d;       // signed distance in the image (mm)
+  double z2;      // (d / σ_n)²
+  Vec2 slope;     // m, in the image
+  double weight;  // 1 / (σ_n² · m²): the Gauss–Newton weight of a Jacobian taken along m
 };
 
 // Samples of a coarse hypothesis scored between tests of its bound.
@@ -156,9 +179,11 @@ class Fitter {
       : model_(model),
         samples_(samples),
         k_(magnification),
+        per_k_(1 / magnification),
         options_(options),
-        sigma_row_(mm_per_px.x() / std::sqrt(12.0)),
-        sigma_column_(mm_per_px.y() / std::sqrt(12.0)) {}
+        clip2_(options.clip * options.clip),
+        variance_row_(mm_per_px.x() * mm_per_px.x() / 12),
+        variance_column_(mm_per_px.y() * mm_per_px.y() / 12) {}
 
   // A pose with its rotation worked out once for all samples.
   struct Pose {
@@ -172,13 +197,14 @@ class Fitter {
     const double s = pose.s;
     const Vec2 d = f.p_mm - pose.t;
     // Image to part frame: q = diag(1, −1) · R(−θ) · d / k.
-    const Vec2 q((c * d.x() + s * d.y()) / k_, (s * d.x() - c * d.y()) / k_);
+    const Vec2 q((c * d.x() + s * d.y()) * per_k_, (s * d.x() - c * d.y()) * per_k_);
     Vec2 g;
     const double dist = model_.distance(q, g) * k_;
-    const Vec2 n(c * g.x() + s * g.y(), s * g.x() - c * g.y());  // R(θ) · diag(1, −1) · g
-    // The sample lies within half a pixel of the outline along its line; grazing lines say little.
-    const double along = std::max(0.3, std::abs(f.along_row ? n.x() : n.y()));
-    return {dist, 1.0 / (along * (f.along_row ? sigma_row_ : sigma_column_)), n};
+    const Vec2 m(c * g.x() + s * g.y(), s * g.x() - c * g.y());  // R(θ) · diag(1, −1) · g
+    const double m2 = m.squaredNorm();
+    const double across = f.along_row ? m.x() : m.y();
+    const double weight = 1 / ((f.along_row ? variance_row_ : variance_column_) * std::max(0.09 * m2, across * across));
+    return {dist, dist * dist * m2 * weight, m, weight};
   }
 
   // A running sum of truncated squared residuals over every stride-th sample.
@@ -186,74 +212,141 @@ class Fitter {
     double sum = 0;
     std::size_t n = 0, in = 0;
     std::size_t next = 0;  // index of the next sample to add
+
+    void add(double z2, double clip2) {
+      if (z2 < clip2) ++in;
+      sum += std::min(z2, clip2);
+      ++n;
+    }
+    double mean(std::size_t count) const { return count ? sum / static_cast<double>(count) : INFINITY; }
+    double inlier_fraction() const { return n ? static_cast<double>(in) / static_cast<double>(n) : 0.0; }
   };
 
   // Adds the samples from tally.next up to (not including) end.
   void accumulate(const Pose& pose, std::size_t stride, std::size_t end, Tally& tally) const {
-    const double clip2 = options_.clip * options_.clip;
     end = std::min(end, samples_.size());
-    for (; tally.next < end; tally.next += stride, ++tally.n) {
-      const Residual r = residual(samples_[tally.next], pose);
-      const double z2 = r.d * r.d * r.inv * r.inv;
-      if (z2 < clip2) ++tally.in;
-      tally.sum += std::min(z2, clip2);
-    }
+    Tally sum = tally;  // a local copy stays in registers: the samples could alias the caller's
+    for (; sum.next < end; sum.next += stride) sum.add(residual(samples_[sum.next], pose).z2, clip2_);
+    tally = sum;
   }
 
-  static double mean(const Tally& tally, std::size_t count) {
-    return count ? tally.sum / static_cast<double>(count) : INFINITY;
-  }
-
-  double score(double theta, const Vec2& t, std::size_t stride, double* inliers = nullptr) const {
+  Tally score(double theta, const Vec2& t, std::size_t stride) const {
     Tally tally;
     accumulate(Pose(theta, t), stride, samples_.size(), tally);
-    if (inliers) *inliers = tally.n ? static_cast<double>(tally.in) / static_cast<double>(tally.n) : 0.0;
-    return mean(tally, tally.n);
+    return tally;
   }
 
   std::size_t size() const { return samples_.size(); }
 
+  // The two best of a coarse search over the angles `hypotheses` with the position fixed, on every
+  // stride-th sample. Branch and bound: a partial sum bounds a hypothesis's score from below (the
+  // terms are not negative), so hypotheses are completed in the order of their bound over the first
+  // samples, and each is dropped as soon as its bound shows it cannot enter the best two. Ties go to
+  // the earlier hypothesis, as in a plain scan.
+  std::vector<double> coarse_search(std::span<const double> hypotheses, const Vec2& position,
+                                    std::size_t stride) const {
+    const std::size_t count = (size() + stride - 1) / stride;
+    const std::size_t head = std::min(size(), stride * kBoundSamples);
+    struct Hypothesis {
+      Pose pose;
+      Tally tally;
+      double bound;
+      std::size_t index;
+    };
+    std::vector<Hypothesis> coarse;
+    coarse.reserve(hypotheses.size());
+    for (std::size_t h = 0; h < hypotheses.size(); ++h) {
+      Hypothesis& c = coarse.emplace_back(Hypothesis{{hypotheses[h], position}, {}, 0, h});
+      accumulate(c.pose, stride, head, c.tally);
+      c.bound = c.tally.mean(count);
+    }
+    std::sort(coarse.begin(), coarse.end(), [](const Hypothesis& a, const Hypothesis& b) {
+      return a.bound < b.bound || (a.bound == b.bound && a.index < b.index);
+    });
+    double best[2] = {INFINITY, INFINITY};
+    std::size_t best_index[2] = {hypotheses.size(), hypotheses.size()};
+    for (Hypothesis& c : coarse) {
+      while (c.bound <= best[1] && c.tally.next < size()) {
+        accumulate(c.pose, stride, c.tally.next + stride * kBoundSamples, c.tally);
+        c.bound = c.tally.mean(count);
+      }
+      if (c.bound > best[1]) continue;
+      const double s = c.bound;
+      auto before = [&](int k) { return s < best[k] || (s == best[k] && c.index < best_index[k]); };
+      if (before(0)) {
+        best[1] = best[0];
+        best_index[1] = best_index[0];
+        best[0] = s;
+        best_index[0] = c.index;
+      } else if (before(1)) {
+        best[1] = s;
+        best_index[1] = c.index;
+      }
+    }
+    std::vector<double> starts;
+    for (std::size_t k = 0; k < std::min<std::size_t>(2, hypotheses.size()); ++k)
+      starts.push_back(hypotheses[best_index[k]]);
+    return starts;
+  }
+
   // Gauss–Newton over every stride-th sample, until the step is below what the pixels can tell
   // (0.001°, 0.001 mm) or the iterations run out; the clip is wider at first so that a coarse start
-  // can still pull in.
-  void refine(double& theta, Vec2& t, std::size_t stride, bool widen) const {
+  // can still pull in. Each pass also scores the pose it linearises about, and a converged fit stays
+  // there, so the tally returned is the final pose's without a pass of its own.
+  Tally refine(double& theta, Vec2& t, std::size_t stride, bool widen) const {
     for (int it = 0; it < options_.refine_iterations; ++it) {
       const double clip = widen && it < 3 ? 2 * options_.clip : options_.clip;
-      Eigen::Matrix3d h = Eigen::Matrix3d::Identity() * 1e-9;
-      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      // The normal equations' upper triangle and right side, summed in scalars (in registers).
+      double h00 = 1e-9, h01 = 0, h02 = 0, h11 = 1e-9, h12 = 0, h22 = 1e-9, b0 = 0, b1 = 0, b2 = 0;
+      Tally tally;
       int used = 0;
       const Pose pose(theta, t);
       for (std::size_t i = 0; i < samples_.size(); i += stride) {
         const FitSample& f = samples_[i];
         const Residual r = residual(f, pose);
-        if (std::abs(r.d * r.inv) > clip) continue;
+        tally.add(r.z2, clip2_);
+        if (r.z2 > clip * clip) continue;
         const Vec2 arm = f.p_mm - t;
-        // d rises as the model turns away (−n · J·arm) or moves away (−n) from the sample.
-        const Eigen::Vector3d j(-(r.normal.x() * -arm.y() + r.normal.y() * arm.x()), -r.normal.x(), -r.normal.y());
-        const double w = r.inv * r.inv;
-        h += w * j * j.transpose();
-        b += w * r.d * j;
+        // d rises as the model turns away (−m · J·arm) or moves away (−m) from the sample.
+        const double j0 = -(r.slope.x() * -arm.y() + r.slope.y() * arm.x());
+        const double j1 = -r.slope.x();
+        const double j2 = -r.slope.y();
+        const double w = r.weight;
+        const double wd = w * r.slope.norm() * r.d;
+        h00 += w * j0 * j0;
+        h01 += w * j0 * j1;
+        h02 += w * j0 * j2;
+        h11 += w * j1 * j1;
+        h12 += w * j1 * j2;
+        h22 += w * j2 * j2;
+        b0 += wd * j0;
+        b1 += wd * j1;
+        b2 += wd * j2;
         ++used;
       }
-      if (used < 3) return;
-      const Eigen::Vector3d step = -h.ldlt().solve(b);
+      if (used < 3) return tally;
+      Eigen::Matrix3d h;
+      h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+      const Eigen::Vector3d step = -h.ldlt().solve(Eigen::Vector3d(b0, b1, b2));
+      if (std::abs(step[0]) < 2e-5 && std::hypot(step[1], step[2]) < 1e-3) return tally;
       theta += step[0];
       t += Vec2(step[1], step[2]);
-      if (std::abs(step[0]) < 2e-5 && std::hypot(step[1], step[2]) < 1e-3) return;
     }
+    return score(theta, t, stride);
   }
 
  private:
   const ContourModel& model_;
   std::span<const FitSample> samples_;
-  double k_;
+  double k_, per_k_;
   FitOptions options_;
-  double sigma_row_, sigma_column_;
+  double clip2_;
+  double variance_row_, variance_column_;
 };
 
 }  // namespace
 
-PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, const Vec2& start_mm,
+PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, const Vec2& start_mm, double axis_rad,
                  double magnification, const Vec2& mm_per_px, const FitOptions& options) {
   PoseFit out;
   out.position_mm = start_mm;
@@ -261,69 +354,45 @@ PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, 
   if (samples.empty()) return out;
   const double period = model.part().symmetry_rad();
   Fitter fitter(model, samples, magnification, mm_per_px, options);
-
-  const int hypotheses = std::max(1, static_cast<int>(std::round(period / options.coarse_step_rad)));
   const std::size_t stride =
       std::max<std::size_t>(1, samples.size() / static_cast<std::size_t>(std::max(1, options.coarse_samples)));
-  // Branch and bound: a partial sum bounds a hypothesis's score from below (the terms are not
-  // negative), so hypotheses are completed in the order of their bound over the first samples, and
-  // each is dropped as soon as its bound shows it cannot enter the best two. Ties go to the lower
-  // index, as in a plain scan.
-  const std::size_t count = (fitter.size() + stride - 1) / stride;
-  const std::size_t head = std::min(fitter.size(), stride * kBoundSamples);
-  struct Hypothesis {
-    Fitter::Pose pose;
-    Fitter::Tally tally;
-    double bound;
-    int index;
-  };
-  std::vector<Hypothesis> coarse;
-  coarse.reserve(static_cast<std::size_t>(hypotheses));
-  for (int h = 0; h < hypotheses; ++h) {
-    Hypothesis& c = coarse.emplace_back(Hypothesis{{h * period / hypotheses, start_mm}, {}, 0, h});
-    fitter.accumulate(c.pose, stride, head, c.tally);
-    c.bound = Fitter::mean(c.tally, count);
+
+  // The coarse hypotheses: steps of options.coarse_step_rad around each direction of the principal
+  // axis, as far as the silhouette's axis may stray from the part's (the image is mirrored: image
+  // axis = θ − part axis), or over the whole period where that leaves nothing out (a square, a disc).
+  const auto& axis = model.principal_axis();
+  const double turn = std::min(period, std::numbers::pi);  // between the axis's directions
+  const double stray = kAxisStray_rad / axis.distinctness;
+  std::vector<double> hypotheses;
+  if (2 * stray < turn) {
+    const int side = static_cast<int>(stray / options.coarse_step_rad);
+    for (double seed = wrap_angle(axis_rad + axis.angle_rad, turn); seed < period; seed += std::numbers::pi)
+      for (int i = -side; i <= side; ++i) hypotheses.push_back(seed + i * options.coarse_step_rad);
+  } else {
+    const int steps = std::max(1, static_cast<int>(std::round(period / options.coarse_step_rad)));
+    for (int h = 0; h < steps; ++h) hypotheses.push_back(h * period / steps);
   }
-  std::sort(coarse.begin(), coarse.end(), [](const Hypothesis& a, const Hypothesis& b) {
-    return a.bound < b.bound || (a.bound == b.bound && a.index < b.index);
-  });
-  double best[2] = {INFINITY, INFINITY};
-  int best_index[2] = {hypotheses, hypotheses};
-  for (Hypothesis& c : coarse) {
-    while (c.bound <= best[1] && c.tally.next < fitter.size()) {
-      fitter.accumulate(c.pose, stride, c.tally.next + stride * kBoundSamples, c.tally);
-      c.bound = Fitter::mean(c.tally, count);
-    }
-    if (c.bound > best[1]) continue;
-    const double s = c.bound;
-    auto before = [&](int k) { return s < best[k] || (s == best[k] && c.index < best_index[k]); };
-    if (before(0)) {
-      best[1] = best[0];
-      best_index[1] = best_index[0];
-      best[0] = s;
-      best_index[0] = c.index;
-    } else if (before(1)) {
-      best[1] = s;
-      best_index[1] = c.index;
-    }
-  }
-  const double best_theta[2] = {best_index[0] * period / hypotheses, best_index[1] * period / hypotheses};
-  // Each start converges on a subset of the samples and is polished on all of them.
+  const std::vector<double> starts = fitter.coarse_search(hypotheses, start_mm, stride);
+
+  // Each start converges on a subset of the samples; the best there is polished on all of them.
   const std::size_t subset = std::max<std::size_t>(1, stride / 2);
-  for (int c = 0; c < std::min(2, hypotheses); ++c) {
-    double theta = best_theta[c];
+  double best_theta = 0;
+  Vec2 best_t = start_mm;
+  double best = INFINITY;
+  for (double theta : starts) {
     Vec2 t = start_mm;
-    fitter.refine(theta, t, subset, true);
-    fitter.refine(theta, t, 1, false);
-    double inliers = 0;
-    const double s = fitter.score(theta, t, 1, &inliers);
-    if (s < out.score) {
-      out.score = s;
-      out.theta_rad = wrap_angle(theta, period);
-      out.position_mm = t;
-      out.inlier_fraction = inliers;
+    const Fitter::Tally tally = fitter.refine(theta, t, subset, true);
+    if (tally.mean(tally.n) < best) {
+      best = tally.mean(tally.n);
+      best_theta = theta;
+      best_t = t;
     }
   }
+  const Fitter::Tally tally = fitter.refine(best_theta, best_t, 1, false);
+  out.score = tally.mean(tally.n);
+  out.theta_rad = wrap_angle(best_theta, period);
+  out.position_mm = best_t;
+  out.inlier_fraction = tally.inlier_fraction();
   return out;
 }
 

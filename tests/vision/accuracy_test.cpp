@@ -35,8 +35,8 @@ TEST(Accuracy, CentroidOrientationAndIdentityOverAThousandPosesPerPart) {
   CameraStation station(config, library());
   const Vec2 px(config.camera.mm_per_px_across(), config.camera.mm_per_px_along());
   std::mt19937_64 rng(20240601);
-  std::printf("%-18s %8s %8s %9s %8s | thesis LUT 5°, P1…P4: %6s %6s %6s\n", "part", "u rms", "v rms", "θ rms",
-              "correct", "rms", "median", "p90");
+  std::printf("%-18s %8s %8s %9s %9s %8s | thesis LUT 5°, P1…P4: %6s %6s %6s\n", "part", "u rms", "v rms", "θ rms",
+              "θ max", "correct", "rms", "median", "p90");
   for (std::size_t p = 0; p < library().parts().size(); ++p) {
     const Part& part = library().parts()[p];
     const ParameterTable table(part, px, 5 * kDeg, config.camera.magnification(part.thickness_mm()));
@@ -60,8 +60,11 @@ TEST(Accuracy, CentroidOrientationAndIdentityOverAThousandPosesPerPart) {
           std::abs(std::remainder(-std::numbers::pi / 2 - lut_image - pose.theta_rad, part.symmetry_rad())) / kDeg);
     }
     const double lut_rms = test::rms(lut.deg);
-    std::printf("%-18s %6.3fmm %6.3fmm %7.3f° %7.1f%% | %27.1f° %5.1f° %5.1f°\n", part.name().c_str(), test::rms(du),
-                test::rms(dv), test::rms(dtheta) / kDeg, 100.0 * correct / kPoses, lut_rms, lut.median(), lut.p90());
+    double worst = 0;
+    for (double d : dtheta) worst = std::max(worst, std::abs(d));
+    std::printf("%-18s %6.3fmm %6.3fmm %7.3f° %7.3f° %7.1f%% | %27.1f° %5.1f° %5.1f°\n", part.name().c_str(),
+                test::rms(du), test::rms(dv), test::rms(dtheta) / kDeg, worst / kDeg, 100.0 * correct / kPoses, lut_rms,
+                lut.median(), lut.p90());
     EXPECT_GE(correct, kPoses * 995 / 1000) << part.name();
     EXPECT_LT(test::rms(du), 0.5) << part.name();
     EXPECT_LT(test::rms(dv), 0.5) << part.name();

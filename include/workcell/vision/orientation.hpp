@@ -69,9 +69,15 @@ class ContourModel {
   explicit ContourModel(const Part& part, double cell_mm = 0.5, double band_mm = 6.0);
   const Part& part() const { return *part_; }
   double band_mm() const { return band_mm_; }
-  // Distance at p, and its unit gradient (the outward normal of the nearest outline). Inline: the
-  // fit calls it thousands of times per part.
-  double distance(const Vec2& p, Vec2& gradient) const;
+  // The part's principal axis (of its second moments about the centroid), in the part frame.
+  struct PrincipalAxis {
+    double angle_rad;     // in [0, π)
+    double distinctness;  // (λ1 − λ2) / (λ1 + λ2): 0 for a square or a disc, 1 for a line
+  };
+  const PrincipalAxis& principal_axis() const { return principal_axis_; }
+  // Distance at p, and the direction of its gradient (the outward normal of the nearest outline;
+  // not of unit length, and never zero). Inline: the fit calls it thousands of times per part.
+  double distance(const Vec2& p, Vec2& slope) const;
 
  private:
   const Part* part_;
@@ -81,15 +87,15 @@ class ContourModel {
   Vec2 origin_;  // part-frame position of grid node (0, 0)
   int nx_ = 0, ny_ = 0;
   std::vector<float> d_;
+  PrincipalAxis principal_axis_{0, 0};
 };
 
-inline double ContourModel::distance(const Vec2& p, Vec2& gradient) const {
+inline double ContourModel::distance(const Vec2& p, Vec2& slope) const {
   const double fx = (p.x() - origin_.x()) * per_cell_;
   const double fy = (p.y() - origin_.y()) * per_cell_;
   if (!(fx >= 0 && fy >= 0 && fx < nx_ - 1 && fy < ny_ - 1)) {
     // Far outside the grid: outside the material, away from the centroid.
-    const double n = p.norm();
-    gradient = n > 0 ? Vec2(p / n) : Vec2(1, 0);
+    slope = p.squaredNorm() > 0 ? p : Vec2(1, 0);
     return band_mm_;
   }
   const int i = static_cast<int>(fx);
@@ -98,9 +104,8 @@ inline double ContourModel::distance(const Vec2& p, Vec2& gradient) const {
   const double ty = fy - j;
   const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
   const double d00 = d_[k], d10 = d_[k + 1], d01 = d_[k + nx_], d11 = d_[k + nx_ + 1];
-  const Vec2 g(((d10 - d00) * (1 - ty) + (d11 - d01) * ty), ((d01 - d00) * (1 - tx) + (d11 - d10) * tx));
-  const double gn = g.norm();
-  gradient = gn > 1e-12 ? Vec2(g / gn) : Vec2(1, 0);
+  slope = Vec2(((d10 - d00) * (1 - ty) + (d11 - d01) * ty), ((d01 - d00) * (1 - tx) + (d11 - d10) * tx));
+  if (!(slope.squaredNorm() > 1e-24)) slope = Vec2(1, 0);
   return (d00 * (1 - tx) + d10 * tx) * (1 - ty) + (d01 * (1 - tx) + d11 * tx) * ty;
 }
 
@@ -124,8 +129,9 @@ struct PoseFit {
   double inlier_fraction = 0;       // samples within the clip
 };
 
-// Fits the model to the samples; the part's top face is magnified by `magnification` in the image.
-PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, const Vec2& start_mm,
+// Fits the model to the samples, starting from the silhouette's centroid and near its principal
+// axis (image angle, either direction); the part's top face is magnified by `magnification` in the image.
+PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, const Vec2& start_mm, double axis_rad,
                  double magnification, const Vec2& mm_per_px, const FitOptions& options);
 
 // Reduces an angle to [0, period).
