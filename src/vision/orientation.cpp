@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace workcell::vision {
@@ -79,7 +80,7 @@ ParameterTable::Match ParameterTable::match(const RectangleParameters& measured,
 // ---- (b) contour fitting ----
 
 // How far a silhouette's principal axis strays from the part's, times the axis's distinctness:
-// at most 0.9° over the accuracy test's 7,000 poses (13° for the T-piece, distinctness 0.068);
+// at most 0.9° over the accuracy test's poses (13° for the T-piece, distinctness 0.068);
 // the coarse search covers twice that around the axis.
 constexpr double kAxisStray_rad = 2 * std::numbers::pi / 180;
 
@@ -168,6 +169,10 @@ struct Residual {
   Vec2 slope;     // m, in the image
   double weight;  // 1 / (σ_n² · m²): the Gauss–Newton weight of a Jacobian taken along m
 };
+
+// Closer than this to a pose another start has converged to, a start would end there too.
+constexpr double kSameTheta_rad = 0.5 * std::numbers::pi / 180;
+constexpr double kSamePosition_mm = 0.5;
 
 // Samples of a coarse hypothesis scored between tests of its bound.
 constexpr std::size_t kBoundSamples = 8;
@@ -292,8 +297,16 @@ class Fitter {
   // Gauss–Newton over every stride-th sample, until the step is below what the pixels can tell
   // (0.001°, 0.001 mm) or the iterations run out; the clip is wider at first so that a coarse start
   // can still pull in. Each pass also scores the pose it linearises about, and a converged fit stays
-  // there, so the tally returned is the final pose's without a pass of its own.
-  Tally refine(double& theta, Vec2& t, std::size_t stride, bool widen) const {
+  // there, so the tally returned is the final pose's without a pass of its own. A start that comes
+  // within 0.5° and 0.5 mm of `found` (where another start has converged) would end there too: it is
+  // dropped, and nothing is returned.
+  struct Found {
+    double theta;
+    Vec2 t;
+    double period;
+  };
+  std::optional<Tally> refine(double& theta, Vec2& t, std::size_t stride, bool widen,
+                              const std::optional<Found>& found = std::nullopt) const {
     for (int it = 0; it < options_.refine_iterations; ++it) {
       const double clip = widen && it < 3 ? 2 * options_.clip : options_.clip;
       // The normal equations' upper triangle and right side, summed in scalars (in registers).
@@ -331,6 +344,9 @@ class Fitter {
       if (std::abs(step[0]) < 2e-5 && std::hypot(step[1], step[2]) < 1e-3) return tally;
       theta += step[0];
       t += Vec2(step[1], step[2]);
+      if (found && std::abs(std::remainder(theta - found->theta, found->period)) < kSameTheta_rad &&
+          (t - found->t).norm() < kSamePosition_mm)
+        return std::nullopt;
     }
     return score(theta, t, stride);
   }
@@ -379,16 +395,19 @@ PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, 
   double best_theta = 0;
   Vec2 best_t = start_mm;
   double best = INFINITY;
+  std::optional<Fitter::Found> found;
   for (double theta : starts) {
     Vec2 t = start_mm;
-    const Fitter::Tally tally = fitter.refine(theta, t, subset, true);
-    if (tally.mean(tally.n) < best) {
-      best = tally.mean(tally.n);
+    const auto tally = fitter.refine(theta, t, subset, true, found);
+    if (!tally) continue;
+    if (tally->mean(tally->n) < best) {
+      best = tally->mean(tally->n);
       best_theta = theta;
       best_t = t;
     }
+    found = Fitter::Found{theta, t, period};
   }
-  const Fitter::Tally tally = fitter.refine(best_theta, best_t, 1, false);
+  const Fitter::Tally tally = *fitter.refine(best_theta, best_t, 1, false);
   out.score = tally.mean(tally.n);
   out.theta_rad = wrap_angle(best_theta, period);
   out.position_mm = best_t;
