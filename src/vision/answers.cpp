@@ -40,15 +40,15 @@ Analysis analyze_grey_image(const GreyImage& grey, Vec2 mm_per_px, int threshold
 json sighting_json(const Sighting& s) {
   return {{"identity", s.identity},
           {"confidence", s.confidence},
-          {"centroid_mm", pair(s.centroid_mm)},
+          {"image_centroid_mm", pair(s.centroid_mm)},
           {"theta_deg", image_to_belt_angle(s.theta_rad, s.symmetry_rad) * kDeg},
           {"image_theta_deg", s.theta_rad * kDeg},
           {"symmetry_deg", s.symmetry_rad * kDeg},
           {"area_mm2", s.area_mm2},
-          {"principal_axis_deg", s.principal_axis_rad * kDeg},
-          {"second_moments_mm4", {{"xx", s.moments.xx}, {"xy", s.moments.xy}, {"yy", s.moments.yy}}},
-          {"bounding_mm", {{"centre", pair(s.bounding.centre_mm)}, {"size", pair(s.bounding.size_mm)}}},
-          {"circumscribing_mm",
+          {"image_principal_axis_deg", s.principal_axis_rad * kDeg},
+          {"image_second_moments_mm4", {{"xx", s.moments.xx}, {"xy", s.moments.xy}, {"yy", s.moments.yy}}},
+          {"image_bounding_mm", {{"centre", pair(s.bounding.centre_mm)}, {"size", pair(s.bounding.size_mm)}}},
+          {"image_circumscribing_mm",
            {{"centre", pair(s.circumscribing.centre_mm)},
             {"size", pair(s.circumscribing.size_mm)},
             {"angle_deg", s.circumscribing.angle_rad * kDeg}}},
@@ -62,7 +62,7 @@ json analysis_json(const Analysis& analysis) {
   for (const auto& r : analysis.refusals)
     out["refusals"].push_back({{"reason", to_string(r.reason)},
                                {"detail", r.detail},
-                               {"centroid_mm", pair(r.centroid_mm)},
+                               {"image_centroid_mm", pair(r.centroid_mm)},
                                {"area_mm2", r.area_mm2}});
   return out;
 }

@@ -38,8 +38,8 @@ TEST_F(VisionCli, RenderThenAnalyseFindsThePartWhereItWasPut) {
     EXPECT_EQ(part["symmetry_deg"].get<double>(), 360);
     // The same silhouette as the station saw, in image coordinates.
     const auto& seen = r["parts"][0]["image"];
-    EXPECT_DOUBLE_EQ(part["centroid_mm"][0].get<double>(), seen["centroid_mm"][0].get<double>());
-    EXPECT_DOUBLE_EQ(part["centroid_mm"][1].get<double>(), seen["centroid_mm"][1].get<double>());
+    EXPECT_DOUBLE_EQ(part["image_centroid_mm"][0].get<double>(), seen["image_centroid_mm"][0].get<double>());
+    EXPECT_DOUBLE_EQ(part["image_centroid_mm"][1].get<double>(), seen["image_centroid_mm"][1].get<double>());
     EXPECT_DOUBLE_EQ(part["area_mm2"].get<double>(), seen["area_mm2"].get<double>());
     // Issue 16: the angle rendered comes back in the cell frame, within the method's accuracy; in the
     // image frame it is −90° − 30° ≡ 240°.

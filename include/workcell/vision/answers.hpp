@@ -23,7 +23,7 @@ Analysis analyze_grey_image(const GreyImage& grey, Vec2 mm_per_px, int threshold
 // render takes it, for an image laid out as the camera's (docs/vision.md); the rest is in the image
 // frame, image_theta_deg among it.
 nlohmann::json sighting_json(const Sighting& s);
-// {"noise_fraction", "parts": [sighting_json], "refusals": [{"reason", "detail", "centroid_mm", "area_mm2"}]}
+// {"noise_fraction", "parts": [sighting_json], "refusals": [{"reason", "detail", "image_centroid_mm", "area_mm2"}]}
 nlohmann::json analysis_json(const Analysis& analysis);
 
 }  // namespace workcell::vision
