@@ -143,6 +143,8 @@ Document Document::from_file(const std::filesystem::path& file) {
 
 const std::string& Document::source_name() const { return state_->name; }
 
+std::string Document::name() { return root().string_or("name", std::filesystem::path(source_name()).stem().string()); }
+
 void Document::set(std::string_view assignment) {
   const auto eq = assignment.find('=');
   const std::string key(assignment.substr(0, eq));

@@ -224,7 +224,7 @@ Cell read(config::Document& doc) {
   Cell c;
   c.source = doc.source_name();
   auto root = doc.root();
-  c.name = root.string_or("name", std::filesystem::path(c.source).stem().string());
+  c.name = doc.name();
   c.description = root.string_or("description", "");
   auto belt = root.table("conveyor");
   c.belt_speed = belt.number("speed_mm_s", Range::between(0, 2000).with_lo_open(), "mm/s") * mm;

@@ -136,7 +136,7 @@ LineScenario read(config::Document& doc) {
   LineScenario line;
   line.source = doc.source_name();
   auto root = doc.root();
-  line.name = root.string_or("name", std::filesystem::path(line.source).stem().string());
+  line.name = doc.name();
   line.description = root.string_or("description", "");
   line.output_directory = "out/" + line.name;
   if (auto out = root.optional_table("output"))

@@ -384,7 +384,7 @@ Scenario read(config::Document& doc) {
   Scenario s;
   s.source = doc.source_name();
   auto root = doc.root();
-  s.name = root.string_or("name", std::filesystem::path(s.source).stem().string());
+  s.name = doc.name();
   s.description = root.string_or("description", "");
   read_conveyor(root.table("conveyor"), s);
   if (auto e = root.optional_table("belt_encoder")) {

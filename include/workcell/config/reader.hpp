@@ -122,6 +122,8 @@ class Document {
   ~Document();
 
   const std::string& source_name() const;
+  // The root's `name`, or the file's stem when it gives none: what every file kind is called by.
+  std::string name();
 
   // Applies "dotted.key=value"; the value is read as a TOML value, and as a bare string when it is
   // not one (so --set path.model=minimum-time works). Throws Error for a malformed assignment.
