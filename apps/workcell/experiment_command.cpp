@@ -33,7 +33,7 @@ void run_experiment(const ExperimentOptions& o) {
     std::filesystem::create_directories(dir);
     write_file(dir / "experiment.json", json.dump(2) + "\n");
     write_file(dir / "report.html", experiment::to_html(e));
-    write_file(dir / "run.json", run_json({}, ExitStatus::ok));
+    write_file(dir / "run.json", run_json({{}, {}, e.inputs}, ExitStatus::ok));
   }
   if (o.json) {
     fmt::print("{}\n", json.dump(2));

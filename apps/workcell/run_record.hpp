@@ -13,9 +13,10 @@ namespace workcell::cli {
 void record_invocation(int argc, const char* const* argv);
 
 struct RunRecord {
-  std::filesystem::path scenario;             // the scenario or cell file read; empty when none (experiment)
-  std::vector<std::string> overrides;         // --set KEY=VALUE, in the order given
-  std::vector<std::filesystem::path> inputs;  // the other files it read (sim::Scenario::inputs, design::Cell::inputs)
+  std::filesystem::path scenario;      // the scenario or cell file read; empty when none (experiment)
+  std::vector<std::string> overrides;  // --set KEY=VALUE, in the order given
+  // The other files it read: sim::Scenario::inputs, design::Cell::inputs, experiment::Experiment::inputs.
+  std::vector<std::filesystem::path> inputs;
 };
 
 // run.json: program version and commit, command line, working directory, the scenario's path and

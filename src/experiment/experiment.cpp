@@ -165,4 +165,13 @@ std::string cell_label(const std::filesystem::path& cell) {
   return inside ? relative.string() : cell.string();
 }
 
+void add_inputs(std::vector<std::filesystem::path>& inputs, const std::filesystem::path& scenario_file,
+                const std::vector<std::filesystem::path>& scenario_inputs) {
+  const auto add = [&](const std::filesystem::path& file) {
+    if (std::ranges::find(inputs, file) == inputs.end()) inputs.push_back(file);
+  };
+  add(scenario_file);
+  for (const auto& file : scenario_inputs) add(file);
+}
+
 }  // namespace workcell::experiment

@@ -696,6 +696,7 @@ Experiment run_thesis_4_4(const Thesis44Options& options) {
   e.id = "thesis-4.4";
   e.title = "Thesis 4.4: the minimum-time and reduced-torque models compared";
   e.notes = notes(runs.base());
+  add_inputs(e.inputs, runs.base().source, runs.base().inputs);
   const auto points = grid(options);
 
   e.tables = {table_4_1(),      table_x_vo(runs),    table_4_2(runs),

@@ -101,6 +101,7 @@ Experiment run_thesis_5(const Thesis5Options& options) {
 
   for (double vc : options.belt_speeds) {
     auto base = sim::load_scenario(cell);
+    add_inputs(ex.inputs, cell, base.inputs);
     base.plant.conveyor.nominal_speed = vc * 1e-3;
     const auto zn = tuning::tune_continuous_cycle(base);
     tuning_table.rows.push_back({number(vc, 0), number(1.25, 2), number(zn.ku, 3), number(0.4, 2), number(zn.pu, 3),

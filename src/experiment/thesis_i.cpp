@@ -55,6 +55,7 @@ Experiment run_thesis_i(const ThesisIOptions& options) {
   const vision::DriftPlan& plan = *bench.estimator.plan();
 
   Experiment ex;
+  ex.inputs = {vision::PartsLibrary::default_file()};
   ex.id = "thesis-I";
   ex.title = "Thesis appendix I.6: incremental image processing, quasi-static";
   const Vec2 px = options.camera.mm_per_px();

@@ -38,6 +38,11 @@ class RunRecord : public workcell::test::CliTest {
     std::ofstream(file) << text;
     return file;
   }
+  // The file's SHA-256 as sha256sum computes it.
+  std::string sha256sum(const fs::path& f) const {
+    EXPECT_EQ(std::system(("sha256sum " + f.string() + " > " + (dir_ / "sum").string()).c_str()), 0);
+    return slurp(dir_ / "sum").substr(0, 64);
+  }
 };
 
 const std::string kScenario = workcell::test::source_dir() + "/scenarios/thesis-cell-100.toml";
@@ -60,9 +65,7 @@ TEST_F(RunRecord, SimulateRecordsProgramCommandLineScenarioAndOverrides) {
   EXPECT_EQ(args[5], kScenario);
   EXPECT_EQ(j["working_directory"], fs::current_path().string());
   EXPECT_EQ(j["scenario"]["path"], kScenario);
-  // The file's SHA-256 as sha256sum computes it.
-  ASSERT_EQ(std::system(("sha256sum " + kScenario + " > " + (dir_ / "sum").string()).c_str()), 0);
-  EXPECT_EQ(j["scenario"]["sha256"], slurp(dir_ / "sum").substr(0, 64));
+  EXPECT_EQ(j["scenario"]["sha256"], sha256sum(kScenario));
   // Each key once, with the value in effect, in the order first given.
   EXPECT_EQ(j["overrides"].dump(), R"({"conveyor.speed_mm_s":"120","path.delays":"ignored"})");
   const auto start = j["start_time_utc"].get<std::string>();
@@ -84,10 +87,6 @@ TEST_F(RunRecord, HashesEveryFileTheRunRead) {
   std::ofstream(file) << text;
   const auto arm = dir_ / "arm.toml";
   fs::copy_file(workcell::test::source_dir() + "/robots/puma560.toml", arm);
-  const auto sha256sum = [this](const fs::path& f) {
-    EXPECT_EQ(std::system(("sha256sum " + f.string() + " > " + (dir_ / "sum").string()).c_str()), 0);
-    return slurp(dir_ / "sum").substr(0, 64);
-  };
   const auto inputs = [&] {
     const auto r = run("simulate --quiet " + file.string() + " --out " + (dir_ / "out").string());
     EXPECT_EQ(r.status, 0) << r.err;
@@ -160,6 +159,11 @@ TEST_F(RunRecord, DesignAndExperimentRecordTheirRunsToo) {
   const auto experiment = record(dir_ / "thesis-I");
   EXPECT_TRUE(experiment["scenario"].is_null());
   EXPECT_EQ(experiment["command_line"][1], "experiment");
+  // thesis-I reads one file, the parts library, and hashes it.
+  const auto parts = workcell::test::source_dir() + "/data/parts.toml";
+  ASSERT_EQ(experiment["inputs"].size(), 1u);
+  EXPECT_EQ(fs::path(experiment["inputs"][0]["path"].get<std::string>()).filename(), "parts.toml");
+  EXPECT_EQ(experiment["inputs"][0]["sha256"], sha256sum(parts));
 }
 
 }  // namespace

@@ -48,6 +48,8 @@ struct Experiment {
   // For the page and the text only: zooms of the figures, and the differences from the thesis.
   std::vector<report::Figure> zooms;
   std::vector<Difference> differences;
+  // The files it read (scenarios, the robot files and parts library they name), for run.json.
+  std::vector<std::filesystem::path> inputs;
 };
 
 // {"experiment", "title", "notes", "tables": [{id, title, columns, rows, note}], "figures": [titles],
@@ -72,5 +74,9 @@ const Entry* find(std::string_view id);  // nullptr when unknown
 // an experiment's notes: relative to the data directory when it is one of those.
 std::filesystem::path shipped_scenario(std::string_view name);
 std::string cell_label(const std::filesystem::path& cell);
+
+// A loaded scenario's file and every file it read, in `inputs` without repeats.
+void add_inputs(std::vector<std::filesystem::path>& inputs, const std::filesystem::path& scenario_file,
+                const std::vector<std::filesystem::path>& scenario_inputs);
 
 }  // namespace workcell::experiment
