@@ -62,6 +62,21 @@ void find_data_directory_beside_module() {
     config::set_data_directory_option(source_tree);
 }
 
+// A 6x6 matrix as a NumPy array (rows, columns), or a list of rows without NumPy.
+py::object matrix(const robot::Mat6& m) {
+  py::list rows;
+  for (int r = 0; r < 6; ++r) {
+    py::list row;
+    for (int c = 0; c < 6; ++c) row.append(m(r, c));
+    rows.append(row);
+  }
+  try {
+    return py::module_::import("numpy").attr("array")(rows);
+  } catch (const py::error_already_set&) {
+    return rows;
+  }
+}
+
 // Each column of the trace by name: time_s and phase first, then trace.columns (docs/formats.md),
 // in their units, at full precision (trace.csv rounds them to 4 decimals).
 py::dict trace_columns(const sim::Trace& trace) {
@@ -111,16 +126,32 @@ py::object fk(const std::string& model, const std::vector<double>& q_deg) {
   return to_python(robot::pose_json(kinematics(model).forward(joints(q_deg, "q_deg", units::deg))));
 }
 
-// Joint velocities and accelerations in rad/s and rad/s², as the CLI's --qd-rad-s and --qdd-rad-s2.
-py::object rne(const std::string& model, const std::vector<double>& q_deg, const std::vector<double>& qd_rad_s,
-               const std::vector<double>& qdd_rad_s2, double gravity_m_s2, double payload_kg, bool motor_inertia,
-               bool friction) {
+// The tool frame origin's velocity (m/s, first three rows) and angular velocity (rad/s) in the
+// base frame per joint rate (rad/s): SI, as the library computes it.
+py::object jacobian(const std::string& model, const std::vector<double>& q_deg) {
+  return matrix(kinematics(model).jacobian(joints(q_deg, "q_deg", units::deg)));
+}
+
+robot::Dynamics dynamics_of(const std::string& model, double gravity_m_s2, double payload_kg, bool motor_inertia,
+                            bool friction) {
   robot::DynamicsOptions options;
   options.gravity = gravity_m_s2;
   options.payload.mass = payload_kg;  // a point mass at the tool frame's origin
   options.motor_inertia = motor_inertia;
   options.friction = friction;
-  const robot::Dynamics dynamics(robot::load_robot(robot::resolve_robot(model)), options);
+  return robot::Dynamics(robot::load_robot(robot::resolve_robot(model)), options);
+}
+
+// M(q) in kg·m², with G² Jm on the diagonal when motor_inertia.
+py::object inertia(const std::string& model, const std::vector<double>& q_deg, double payload_kg, bool motor_inertia) {
+  return matrix(dynamics_of(model, 0.0, payload_kg, motor_inertia, false).inertia(joints(q_deg, "q_deg", units::deg)));
+}
+
+// Joint velocities and accelerations in rad/s and rad/s², as the CLI's --qd-rad-s and --qdd-rad-s2.
+py::object rne(const std::string& model, const std::vector<double>& q_deg, const std::vector<double>& qd_rad_s,
+               const std::vector<double>& qdd_rad_s2, double gravity_m_s2, double payload_kg, bool motor_inertia,
+               bool friction) {
+  const auto dynamics = dynamics_of(model, gravity_m_s2, payload_kg, motor_inertia, friction);
   const auto tau = dynamics.inverse(joints(q_deg, "q_deg", units::deg), joints(qd_rad_s, "qd_rad_s"),
                                     joints(qdd_rad_s2, "qdd_rad_s2"));
   return to_python(nlohmann::json{{"torque_nm", robot::vector_json(tau)}});
@@ -234,6 +265,10 @@ PYBIND11_MODULE(workcell, m) {
   m.def("rne", &rne, py::arg("model"), py::arg("q_deg"), py::arg("qd_rad_s"), py::arg("qdd_rad_s2"),
         py::arg("gravity_m_s2") = 9.81, py::arg("payload_kg") = 0.0, py::arg("motor_inertia") = true,
         py::arg("friction") = true, "Inverse dynamics (workcell robot rne): {torque_nm}");
+  m.def("jacobian", &jacobian, py::arg("model"), py::arg("q_deg"),
+        "The 6x6 Jacobian: rows (v in m/s, ω in rad/s) of the tool frame origin in the base frame, per joint rad/s");
+  m.def("inertia", &inertia, py::arg("model"), py::arg("q_deg"), py::arg("payload_kg") = 0.0,
+        py::arg("motor_inertia") = true, "The joint-space inertia matrix M(q), 6x6, in kg·m²");
   m.def("ik", &ik, py::arg("model"), py::arg("position_mm"), py::arg("rpy_deg"), py::arg("config") = "",
         "Inverse kinematics (workcell robot ik): {solutions: [{config, q_deg, within_limits, singularity}], failure}");
   m.def("design", &design_cell, py::arg("cell"), py::arg("spacing_mm") = py::none(),

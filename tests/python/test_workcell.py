@@ -102,6 +102,30 @@ class Robot(unittest.TestCase):
         self.assertEqual(workcell.rne("puma560", self.Q_DEG, qd, qdd, payload_kg=2), expected)
         self.assertNotEqual(workcell.rne("puma560", self.Q_DEG, qd, qdd), expected)  # the payload counts
 
+    def test_jacobian_is_the_derivative_of_fk(self):
+        jacobian = workcell.jacobian("puma560", self.Q_DEG)
+        step = 1e-6  # rad
+        for joint in range(6):
+            moved = list(self.Q_DEG)
+            moved[joint] += math.degrees(step)
+            a = workcell.fk("puma560", self.Q_DEG)["position_mm"]
+            b = workcell.fk("puma560", moved)["position_mm"]
+            for axis in range(3):  # mm per rad against m/s per rad/s
+                self.assertAlmostEqual((b[axis] - a[axis]) / step * 1e-3, jacobian[axis][joint], delta=1e-5)
+
+    def test_inertia_is_what_rne_needs_to_accelerate(self):
+        qdd = [1, 0.5, -1, 0.3, 0, 0.2]
+        for payload in (0.0, 2.0):
+            m = workcell.inertia("puma560", self.Q_DEG, payload_kg=payload)
+            at_rest = dict(gravity_m_s2=0.0, payload_kg=payload, friction=False)
+            tau = workcell.rne("puma560", self.Q_DEG, [0] * 6, qdd, **at_rest)["torque_nm"]
+            for row in range(6):
+                self.assertAlmostEqual(sum(m[row][c] * qdd[c] for c in range(6)), tau[row], delta=1e-9)
+                for column in range(6):
+                    self.assertAlmostEqual(m[row][column], m[column][row], delta=1e-12)
+        self.assertNotAlmostEqual(workcell.inertia("puma560", self.Q_DEG, motor_inertia=False)[0][0],
+                                  workcell.inertia("puma560", self.Q_DEG)[0][0])
+
     def test_fk_ik_round_trip(self):
         pose = workcell.fk("puma560", self.Q_DEG)
         r = pose["rotation"]
