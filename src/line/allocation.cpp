@@ -3,12 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <utility>
 
 namespace workcell::line {
 
 namespace {
 
-using Candidates = std::vector<std::vector<Candidate>>;
+using Candidates = std::span<const std::vector<Candidate>>;
 
 bool can_serve(const Candidate& c, double free_at) { return c.reachable && free_at <= c.need_time; }
 
@@ -105,21 +106,44 @@ const char* to_string(Rule rule) {
   return "?";
 }
 
-std::vector<Decision> allocate(const Candidates& candidates, const std::vector<std::string>& robot_names,
-                               const AllocationSettings& settings) {
-  std::vector<double> free_at(robot_names.size(), -1e300);
-  std::vector<Decision> decisions;
-  for (std::size_t p = 0; p < candidates.size(); ++p) {
-    const auto& part = candidates[p];
-    Decision d;
-    switch (settings.rule) {
-      case Rule::first_come: d = first_come(part, free_at, robot_names); break;
-      case Rule::fixed_share: d = fixed_share(part, free_at, robot_names, p); break;
-      case Rule::balanced: d = balanced(candidates, p, free_at, robot_names, settings.lookahead); break;
-    }
-    if (d.robot) free_at[*d.robot] = part[*d.robot].done_time;
-    decisions.push_back(std::move(d));
+Allocator::Allocator(std::vector<std::string> robot_names, AllocationSettings settings)
+    : names_(std::move(robot_names)), settings_(settings), free_at_(names_.size(), -1e300) {}
+
+std::size_t Allocator::parts_needed() const {
+  return settings_.rule == Rule::balanced ? static_cast<std::size_t>(std::max(1, settings_.lookahead)) : 1;
+}
+
+bool Allocator::needs(std::size_t r, std::span<const Candidate> upstream) const {
+  switch (settings_.rule) {
+    case Rule::first_come:
+      for (std::size_t u = 0; u < r; ++u)
+        if (can_serve(upstream[u], free_at_[u])) return false;
+      return true;
+    case Rule::fixed_share: return r == offered_ % names_.size();
+    case Rule::balanced: return true;
   }
+  return true;
+}
+
+Decision Allocator::decide(Candidates parts) {
+  const auto& part = parts.front();
+  Decision d;
+  switch (settings_.rule) {
+    case Rule::first_come: d = first_come(part, free_at_, names_); break;
+    case Rule::fixed_share: d = fixed_share(part, free_at_, names_, offered_); break;
+    case Rule::balanced: d = balanced(parts, 0, free_at_, names_, settings_.lookahead); break;
+  }
+  if (d.robot) free_at_[static_cast<std::size_t>(*d.robot)] = part[static_cast<std::size_t>(*d.robot)].done_time;
+  ++offered_;
+  return d;
+}
+
+std::vector<Decision> allocate(const std::vector<std::vector<Candidate>>& candidates,
+                               const std::vector<std::string>& robot_names, const AllocationSettings& settings) {
+  Allocator allocator(robot_names, settings);
+  std::vector<Decision> decisions;
+  for (std::size_t p = 0; p < candidates.size(); ++p)
+    decisions.push_back(allocator.decide(Candidates(candidates).subspan(p)));
   return decisions;
 }
 

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <functional>
 #include <limits>
-#include <map>
+#include <queue>
+#include <set>
 #include <stdexcept>
 
 #include "workcell/sim/simulation.hpp"
@@ -17,6 +20,8 @@ namespace {
 // How long after a cycle's t = 0 its part is detected, at least: the controller's tasks have run a
 // few samples (the belt speed's window) before.
 constexpr double kDetectionLead = 0.5;  // s
+// The fewest rows a trace may keep (docs/scenario.md, output.trace_rows).
+constexpr std::int64_t kLeastTraceRows = 16;
 
 // What the line keeps of one robot's cycle for one part.
 struct Cycle {
@@ -72,56 +77,214 @@ bool known_type(const LineScenario& line, const std::string& type) {
   }
 }
 
-// The object queue replayed in time order from the decisions: entries in at their observation
+// A line run, part by part as the stream brings them, keeping only the parts still undecided or
+// on the belt: each record goes to the sink once it is final, so a long line runs in flat memory.
+// The object queue is replayed in time order as the run goes: entries in at their observation
 // (rejected ones at once), out when served, or as missed once the encoder puts them past the last
-// window. Fills each record's outcome, reason and time from its departure.
-int replay_queue(const LineScenario& line, std::vector<PartRecord>& records) {
-  const double v = line.belt_speed();
-  const EncoderCounter counter(line.encoder_bits, line.robots.front().cell.plant.encoder_resolution);
-  const auto reading = [&](double t) {
-    return counter.reading(line.encoder_start_count + std::llround(v * t / counter.resolution()));
+// window; an event is replayed once no earlier one can still come.
+class LineRun {
+ public:
+  LineRun(const LineScenario& line, const PartSink& sink, LineResult& result)
+      : line_(line),
+        sink_(sink),
+        result_(result),
+        allocator_(robot_names(line), line.allocation),
+        queue_(EncoderCounter(line.encoder_bits, line.robots.front().cell.plant.encoder_resolution)),
+        last_end_(line.robots.back().window_end()) {
+    result_.robots.assign(line.robots.size(), {});
+  }
+
+  void add(const StreamPart& part) {
+    const std::size_t index = next_index();
+    records_.push_back(first_record(part));
+    auto& record = records_.back();
+    events_.push({entry_time(record), 0, index});
+    if (offered_) {
+      undecided_.push_back(index);
+      candidates_.push_back(std::move(offered_->candidates));
+      cycles_.push_back(std::move(offered_->cycles));
+      offered_.reset();
+      while (undecided_.size() >= allocator_.parts_needed()) decide_next();
+    } else {
+      events_.push({entry_time(record), 1, index});
+    }
+    // No part after this one enters before its arrival (less a margin: it is detected after it
+    // arrives), nor leaves before an undecided part enters.
+    double settled = part.arrival - kArrivalMargin;
+    if (!undecided_.empty()) settled = std::min(settled, entry_time(record_at(undecided_.front())));
+    replay_until(settled);
+  }
+
+  void finish() {
+    while (!undecided_.empty()) decide_next();
+    replay_until(std::numeric_limits<double>::infinity());
+  }
+
+ private:
+  static constexpr double kArrivalMargin = 1.0;  // s
+  struct Offer {
+    std::vector<Candidate> candidates;
+    std::vector<Cycle> cycles;
   };
-  const double last_end = line.robots.back().window_end();
   struct Event {
     double time;
     int order;  // entries enter before others leave at the same instant
     std::size_t part;
+    bool operator>(const Event& o) const {
+      return time != o.time ? time > o.time : order != o.order ? order > o.order : part > o.part;
+    }
   };
-  std::vector<Event> events;
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const auto& r = records[i];
-    const double in = r.observation.value_or(r.part.arrival);
-    events.push_back({in, 0, i});
-    double out = in;
-    if (r.outcome == Outcome::served) out = *r.sync_end;
+
+  static std::vector<std::string> robot_names(const LineScenario& line) {
+    std::vector<std::string> names;
+    for (const auto& r : line.robots) names.push_back(r.name);
+    return names;
+  }
+  static double entry_time(const PartRecord& r) { return r.observation.value_or(r.part.arrival); }
+  std::size_t next_index() const { return first_ + records_.size(); }
+  PartRecord& record_at(std::size_t index) { return records_[index - first_]; }
+
+  // The part's record up to its allocation: rejected by vision, or offered with each robot's cycle.
+  PartRecord first_record(const StreamPart& part) {
+    PartRecord record;
+    record.part = part;
+    record.outcome = Outcome::rejected;
+    const auto& camera = line_.robots.front().cell.plant;
+    record.capture_position = camera.camera.detector_offset - camera.workpiece.leading_extent;
+    if (!known_type(line_, part.type)) {
+      record.detection = part.arrival;
+      record.reason = fmt::format("vision: \"{}\" is not in the parts library", part.type);
+      return record;
+    }
+    record.capture_position = camera.camera.detector_offset - placed_workpiece(camera, part).leading_extent;
+    Offer offer;
+    offer.cycles.push_back(run_cycle(line_, line_.robots.front(), part));
+    ++result_.cycles_simulated;
+    record.detection = offer.cycles.front().detection;
+    record.observation = offer.cycles.front().observation;
+    // One camera: a part detected while it still analyses the one before is not analysed.
+    if (record.detection && *record.detection < camera_free_at_) {
+      record.reason =
+          fmt::format("vision: the camera was analysing part {} until {:.3f} s", camera_part_, camera_free_at_);
+      return record;
+    }
+    camera_free_at_ = record.observation.value_or(camera_free_at_);
+    camera_part_ = static_cast<std::size_t>(part.id);
+    offer.candidates.push_back(offer.cycles.front().candidate);
+    // A robot whose cycle cannot change the decision is not simulated (first come: one upstream
+    // takes the part; fixed share: not its turn); its candidate stays unreachable, never read.
+    // The parts before this one are decided unless the rule looks ahead, and then it needs them all.
+    for (std::size_t r = 1; r < line_.robots.size(); ++r) {
+      offer.cycles.emplace_back();
+      if (allocator_.needs(r, offer.candidates)) {
+        offer.cycles.back() = run_cycle(line_, line_.robots[r], part);
+        ++result_.cycles_simulated;
+      }
+      offer.candidates.push_back(offer.cycles.back().candidate);
+    }
+    offered_ = std::move(offer);
+    return record;
+  }
+
+  // The next undecided part's allocation, its record filled from the serving robot's cycle.
+  void decide_next() {
+    const std::size_t index = undecided_.front();
+    auto& record = record_at(index);
+    const auto d = allocator_.decide(candidates_);
+    record.reason = d.reason;
+    record.outcome = Outcome::missed;
+    if (d.robot) {
+      const auto& c = cycles_.front()[static_cast<std::size_t>(*d.robot)];
+      record.outcome = Outcome::served;
+      record.robot = d.robot;
+      record.first_move = c.candidate.need_time;
+      record.interception = c.interception;
+      record.sync_start = c.sync_start;
+      record.sync_end = c.sync_end;
+      record.back_at_rest = c.back_at_rest;
+      record.sync_error_rms = c.sync_error_rms;
+      record.sync_error_max = c.sync_error_max;
+      add_figures(result_.robots[static_cast<std::size_t>(*d.robot)], c);
+    }
+    const double in = entry_time(record);
     // Two counts past the limit, so that the encoder surely reads it.
-    if (r.outcome == Outcome::missed)
-      out = *r.detection + (last_end - r.capture_position + 2 * counter.resolution()) / v;
-    events.push_back({std::max(in, out), 1, i});
+    const double out =
+        record.outcome == Outcome::served
+            ? *record.sync_end
+            : *record.detection +
+                  (last_end_ - record.capture_position + 2 * queue_.counter().resolution()) / line_.belt_speed();
+    events_.push({std::max(in, out), 1, index});
+    undecided_.pop_front();
+    candidates_.erase(candidates_.begin());
+    cycles_.pop_front();
   }
-  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
-    return a.time != b.time ? a.time < b.time : a.order < b.order;
-  });
-  ObjectQueue queue(counter);
-  int peak = 0;
-  for (const auto& e : events) {
-    auto& r = records[e.part];
-    const auto now = reading(e.time);
-    if (e.order == 0) {
-      const double capture_time = r.detection.value_or(r.part.arrival);
-      queue.add({r.part.id, r.part.type, r.capture_position, r.part.lateral, r.part.theta, reading(capture_time)});
-      peak = std::max(peak, static_cast<int>(queue.entries().size()));
-      continue;
+
+  static void add_figures(RobotFigures& figures, const Cycle& c) {
+    ++figures.parts_served;
+    figures.busy += c.candidate.done_time - c.candidate.need_time;
+    figures.synchronised += *c.sync_end - *c.sync_start;
+    figures.returning += *c.back_at_rest - *c.sync_end;
+    figures.sync_error_max = std::max(figures.sync_error_max, c.sync_error_max.value_or(0.0));
+    if (c.peak_torques) {
+      auto& peak = figures.peak_torques;
+      if (!peak) peak.emplace();
+      for (std::size_t j = 0; j < peak->size(); ++j) (*peak)[j] = std::max((*peak)[j], std::abs((*c.peak_torques)[j]));
     }
-    if (r.outcome == Outcome::missed) {
-      const double at = queue.position(*queue.find(r.part.id), now);
-      r.reason += fmt::format("; passed the last window's end ({:.0f} mm) at {:.0f} mm", last_end / 1e-3, at / 1e-3);
-    }
-    queue.remove(r.part.id, r.outcome, r.reason, e.time, now);
-    r.left_queue = e.time;
   }
-  return peak;
-}
+
+  std::uint64_t reading(double t) const {
+    const auto& counter = queue_.counter();
+    return counter.reading(line_.encoder_start_count + std::llround(line_.belt_speed() * t / counter.resolution()));
+  }
+
+  // Replays the queue's events before `time`, then hands on the records that are final.
+  void replay_until(double time) {
+    while (!events_.empty() && events_.top().time < time) {
+      const auto e = events_.top();
+      events_.pop();
+      auto& r = record_at(e.part);
+      if (e.order == 0) {
+        const double capture_time = r.detection.value_or(r.part.arrival);
+        queue_.add({r.part.id, r.part.type, r.capture_position, r.part.lateral, r.part.theta, reading(capture_time)});
+        result_.queue_peak = std::max(result_.queue_peak, static_cast<int>(queue_.entries().size()));
+        continue;
+      }
+      const auto now = reading(e.time);
+      if (r.outcome == Outcome::missed) {
+        const double at = queue_.position(*queue_.find(r.part.id), now);
+        r.reason += fmt::format("; passed the last window's end ({:.0f} mm) at {:.0f} mm", last_end_ / 1e-3, at / 1e-3);
+      }
+      queue_.remove(r.part.id, r.outcome, r.reason, e.time, now);
+      r.left_queue = e.time;
+      left_.insert(e.part);
+    }
+    while (!records_.empty() && left_.erase(first_) > 0) {
+      const auto& r = records_.front();
+      ++result_.outcomes[static_cast<std::size_t>(r.outcome)];
+      result_.duration = std::max({result_.duration, r.left_queue, r.back_at_rest.value_or(0.0)});
+      sink_(r);
+      records_.pop_front();
+      ++first_;
+    }
+  }
+
+  const LineScenario& line_;
+  const PartSink& sink_;
+  LineResult& result_;
+  Allocator allocator_;
+  ObjectQueue queue_;
+  double last_end_;
+  double camera_free_at_ = -std::numeric_limits<double>::infinity();
+  std::size_t camera_part_ = 0;
+  std::deque<PartRecord> records_;  // from part first_ on: not yet handed on
+  std::size_t first_ = 0;
+  std::set<std::size_t> left_;  // parts out of the queue, not yet handed on
+  std::optional<Offer> offered_;
+  std::deque<std::size_t> undecided_;  // offered, not yet allocated, with each robot's cycle:
+  std::vector<std::vector<Candidate>> candidates_;
+  std::deque<std::vector<Cycle>> cycles_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;
+};
 
 }  // namespace
 
@@ -152,90 +315,26 @@ PlacedCycle place_cycle(const LineScenario& line, const LineRobot& robot, const 
   const double local_arrival = part.arrival - placed.time_offset;
   const double v = line.belt_speed();
   w.start_x = camera.station_x + camera.detector_offset - w.leading_extent - v * local_arrival;
+  // The line needs the run's summary only: its trace is kept at its least.
+  s.output.trace_rows = kLeastTraceRows;
   // A robot downstream waits for the part to come: its run is longer by that travel.
   s.simulation.max_time += local_arrival + robot.base / v;
   return placed;
 }
 
-LineResult simulate_line(const LineScenario& line) {
+LineResult simulate_line(const LineScenario& line, const PartSink& sink) {
   LineResult result;
   result.scenario = line;
-  const auto stream = generate_stream(line.stream, line.belt_speed());
-  const std::size_t robots = line.robots.size();
-  std::vector<std::string> names;
-  for (const auto& r : line.robots) names.push_back(r.name);
-  std::vector<std::vector<Candidate>> candidates;
-  std::vector<std::vector<Cycle>> cycles;
-  std::vector<std::size_t> offered;  // record index of each part offered to the robots
-  double camera_free_at = -std::numeric_limits<double>::infinity();
-  std::size_t camera_part = 0;
-  for (const auto& part : stream) {
-    PartRecord record;
-    record.part = part;
-    record.outcome = Outcome::rejected;
-    const auto& camera = line.robots.front().cell.plant;
-    record.capture_position = camera.camera.detector_offset - camera.workpiece.leading_extent;
-    if (!known_type(line, part.type)) {
-      record.detection = part.arrival;
-      record.reason = fmt::format("vision: \"{}\" is not in the parts library", part.type);
-      result.parts.push_back(record);
-      continue;
-    }
-    record.capture_position = camera.camera.detector_offset - placed_workpiece(camera, part).leading_extent;
-    std::vector<Cycle> part_cycles{run_cycle(line, line.robots.front(), part)};
-    ++result.cycles_simulated;
-    record.detection = part_cycles.front().detection;
-    record.observation = part_cycles.front().observation;
-    // One camera: a part detected while it still analyses the one before is not analysed.
-    if (record.detection && *record.detection < camera_free_at) {
-      record.reason =
-          fmt::format("vision: the camera was analysing part {} until {:.3f} s", camera_part, camera_free_at);
-      result.parts.push_back(record);
-      continue;
-    }
-    camera_free_at = record.observation.value_or(camera_free_at);
-    camera_part = static_cast<std::size_t>(part.id);
-    for (std::size_t r = 1; r < robots; ++r, ++result.cycles_simulated)
-      part_cycles.push_back(run_cycle(line, line.robots[r], part));
-    std::vector<Candidate> part_candidates;
-    for (const auto& c : part_cycles) part_candidates.push_back(c.candidate);
-    candidates.push_back(std::move(part_candidates));
-    cycles.push_back(std::move(part_cycles));
-    offered.push_back(result.parts.size());
-    result.parts.push_back(record);
-  }
-  const auto decisions = allocate(candidates, names, line.allocation);
-  result.robots.assign(robots, {});
-  for (std::size_t i = 0; i < offered.size(); ++i) {
-    auto& record = result.parts[offered[i]];
-    const auto& d = decisions[i];
-    record.reason = d.reason;
-    record.outcome = Outcome::missed;
-    if (!d.robot) continue;
-    const auto& c = cycles[i][static_cast<std::size_t>(*d.robot)];
-    record.outcome = Outcome::served;
-    record.robot = d.robot;
-    record.interception = c.interception;
-    record.sync_start = c.sync_start;
-    record.sync_end = c.sync_end;
-    record.back_at_rest = c.back_at_rest;
-    record.sync_error_rms = c.sync_error_rms;
-    record.sync_error_max = c.sync_error_max;
-    auto& figures = result.robots[static_cast<std::size_t>(*d.robot)];
-    ++figures.parts_served;
-    figures.busy += c.candidate.done_time - c.candidate.need_time;
-    figures.synchronised += *c.sync_end - *c.sync_start;
-    figures.returning += *c.back_at_rest - *c.sync_end;
-    figures.sync_error_max = std::max(figures.sync_error_max, c.sync_error_max.value_or(0.0));
-    if (c.peak_torques) {
-      auto& peak = figures.peak_torques;
-      if (!peak) peak.emplace();
-      for (std::size_t j = 0; j < peak->size(); ++j) (*peak)[j] = std::max((*peak)[j], std::abs((*c.peak_torques)[j]));
-    }
-  }
-  result.queue_peak = replay_queue(line, result.parts);
-  for (const auto& r : result.parts)
-    result.duration = std::max({result.duration, r.left_queue, r.back_at_rest.value_or(0.0)});
+  LineRun run(line, sink, result);
+  for (const auto& part : generate_stream(line.stream, line.belt_speed())) run.add(part);
+  run.finish();
+  return result;
+}
+
+LineResult simulate_line(const LineScenario& line) {
+  std::vector<PartRecord> parts;
+  auto result = simulate_line(line, [&](const PartRecord& r) { parts.push_back(r); });
+  result.parts = std::move(parts);
   return result;
 }
 

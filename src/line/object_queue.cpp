@@ -39,12 +39,14 @@ const QueueEntry* ObjectQueue::find(int id) const {
   return it == entries_.end() ? nullptr : &*it;
 }
 
-bool ObjectQueue::remove(int id, Outcome outcome, std::string reason, double time, std::uint64_t reading) {
+std::optional<Departure> ObjectQueue::remove(int id, Outcome outcome, std::string reason, double time,
+                                             std::uint64_t reading) {
   const auto it = std::find_if(entries_.begin(), entries_.end(), [id](const auto& e) { return e.id == id; });
-  if (it == entries_.end()) return false;
-  departures_.push_back({*it, outcome, std::move(reason), time, position(*it, reading)});
+  if (it == entries_.end()) return std::nullopt;
+  Departure departure{std::move(*it), outcome, std::move(reason), time, 0.0};
+  departure.position = position(departure.entry, reading);
   entries_.erase(it);
-  return true;
+  return departure;
 }
 
 }  // namespace workcell::line

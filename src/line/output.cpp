@@ -27,19 +27,23 @@ double num(double v) { return std::isfinite(v) ? std::round(v * 1e6) / 1e6 : v; 
 
 }  // namespace
 
-void write_parts_csv(const LineResult& result, std::ostream& out) {
+void write_parts_csv_header(std::ostream& out) {
   out << "id,type,lateral_mm,theta_deg,arrival_s,detection_s,observation_s,robot,interception_s,sync_start_s,"
          "sync_end_s,back_at_rest_s,sync_error_rms_mm,sync_error_max_mm,left_queue_s,outcome,reason\n";
-  const auto& robots = result.scenario.robots;
-  for (const auto& r : result.parts) {
-    const auto robot = r.robot ? robots[static_cast<std::size_t>(*r.robot)].name : std::string();
-    out << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{},{},{},{},{:.4f},{},{}\n", r.part.id,
-                       field(r.part.type), r.part.lateral * 1e3, r.part.theta / units::deg, r.part.arrival,
-                       seconds(r.detection), seconds(r.observation), field(robot), seconds(r.interception),
-                       seconds(r.sync_start), seconds(r.sync_end), seconds(r.back_at_rest),
-                       millimetres(r.sync_error_rms), millimetres(r.sync_error_max), r.left_queue, to_string(r.outcome),
-                       field(r.reason));
-  }
+}
+
+void write_parts_csv_row(const PartRecord& r, const LineScenario& line, std::ostream& out) {
+  const auto robot = r.robot ? line.robots[static_cast<std::size_t>(*r.robot)].name : std::string();
+  out << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{},{},{},{},{:.4f},{},{}\n", r.part.id,
+                     field(r.part.type), r.part.lateral * 1e3, r.part.theta / units::deg, r.part.arrival,
+                     seconds(r.detection), seconds(r.observation), field(robot), seconds(r.interception),
+                     seconds(r.sync_start), seconds(r.sync_end), seconds(r.back_at_rest), millimetres(r.sync_error_rms),
+                     millimetres(r.sync_error_max), r.left_queue, to_string(r.outcome), field(r.reason));
+}
+
+void write_parts_csv(const LineResult& result, std::ostream& out) {
+  write_parts_csv_header(out);
+  for (const auto& r : result.parts) write_parts_csv_row(r, result.scenario, out);
 }
 
 nlohmann::ordered_json line_summary_json(const LineResult& result) {
@@ -48,8 +52,7 @@ nlohmann::ordered_json line_summary_json(const LineResult& result) {
   j["scenario"] = line.name;
   j["source"] = line.source;
   j["allocation"] = to_string(line.allocation.rule);
-  int counts[3] = {0, 0, 0};
-  for (const auto& p : result.parts) ++counts[static_cast<int>(p.outcome)];
+  const auto& counts = result.outcomes;
   const double duration = result.duration;
   const auto fraction = [&](double t) { return num(duration > 0 ? t / duration : 0.0); };
   auto robots = nlohmann::ordered_json::array();
@@ -75,15 +78,16 @@ nlohmann::ordered_json line_summary_json(const LineResult& result) {
                       {"sync_error_max_mm", num(f.sync_error_max * 1e3)},
                       {"peak_joint_torques_nm", torques}});
   }
-  const int arrived = static_cast<int>(result.parts.size());
+  const int arrived = counts[0] + counts[1] + counts[2];
   j["line"] = {
       {"parts_arrived", arrived},
-      {"parts_served", counts[static_cast<int>(Outcome::served)]},
-      {"parts_missed", counts[static_cast<int>(Outcome::missed)]},
-      {"parts_rejected", counts[static_cast<int>(Outcome::rejected)]},
+      {"parts_served", counts[static_cast<std::size_t>(Outcome::served)]},
+      {"parts_missed", counts[static_cast<std::size_t>(Outcome::missed)]},
+      {"parts_rejected", counts[static_cast<std::size_t>(Outcome::rejected)]},
       {"duration_s", num(duration)},
-      {"parts_per_minute", num(duration > 0 ? 60.0 * counts[static_cast<int>(Outcome::served)] / duration : 0.0)},
-      {"missed_pct", num(arrived > 0 ? 100.0 * counts[static_cast<int>(Outcome::missed)] / arrived : 0.0)},
+      {"parts_per_minute",
+       num(duration > 0 ? 60.0 * counts[static_cast<std::size_t>(Outcome::served)] / duration : 0.0)},
+      {"missed_pct", num(arrived > 0 ? 100.0 * counts[static_cast<std::size_t>(Outcome::missed)] / arrived : 0.0)},
       {"utilisation", fraction(busy / static_cast<double>(line.robots.size()))},
       {"queue_peak", result.queue_peak},
       {"cycles_simulated", result.cycles_simulated}};

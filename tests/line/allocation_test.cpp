@@ -46,6 +46,35 @@ TEST(Allocation, FixedShareGivesEveryOtherPartToEachRobotAndNoOther) {
   EXPECT_EQ(d[1].reason, "fixed share: part 2 of every 2 goes to r2, and r2 cannot: beyond its reach");
 }
 
+// The line simulates a robot's cycle only when the rule needs it: a decision made with the
+// candidates not needed left unreachable is the decision made with them all.
+TEST(Allocation, ACandidateNotNeededCannotChangeTheDecision) {
+  const std::vector<std::vector<Candidate>> parts = {{can(1, 11), can(5, 15)},
+                                                     {can(5, 15), can(9, 19)},
+                                                     {cannot("beyond its reach"), can(13, 23)},
+                                                     {can(25, 35), can(29, 39)}};
+  for (const auto rule : {Rule::first_come, Rule::fixed_share}) {
+    const auto all = allocate(parts, kTwo, {rule});
+    Allocator allocator(kTwo, {rule});
+    int skipped = 0;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      std::vector<Candidate> seen = {parts[p][0]};
+      if (allocator.needs(1, seen)) {
+        seen.push_back(parts[p][1]);
+      } else {
+        seen.push_back(cannot("not simulated"));
+        ++skipped;
+      }
+      const auto d = allocator.decide(std::vector<std::vector<Candidate>>{seen});
+      EXPECT_EQ(d.robot, all[p].robot) << to_string(rule) << " part " << p;
+      EXPECT_EQ(d.reason, all[p].reason) << to_string(rule) << " part " << p;
+    }
+    EXPECT_EQ(skipped, 2) << to_string(rule);  // first come: parts 1 and 4 r1 takes; fixed share: r1's turns
+  }
+  Allocator balanced(kTwo, {Rule::balanced, 2});
+  EXPECT_TRUE(balanced.needs(1, std::vector<Candidate>{can(1, 11)}));
+}
+
 TEST(Allocation, BalancedLeavesAPartToTheDownstreamRobotForOneOnlyItCanServe) {
   // Part 1 both can serve; part 2, soon after, only r1 can (r2 cannot reach it in time).
   const std::vector<std::vector<Candidate>> parts = {{can(1, 11), can(5, 15)}, {can(3, 13), cannot("cannot catch up")}};

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "support/paths.hpp"
 #include "workcell/line/output.hpp"
@@ -116,6 +118,31 @@ TEST(LineSimulation, TheSameSeedGivesByteIdenticalRecordsAndAnotherSeedOthers) {
   EXPECT_EQ(once, parts_csv(simulate_line(scenario("line-mixed-types.toml", small))));
   EXPECT_NE(once,
             parts_csv(simulate_line(scenario("line-mixed-types.toml", {"line.stream.parts=8", "line.stream.seed=8"}))));
+}
+
+// The records handed on as the run goes (flat memory) are the records kept to the end, byte for
+// byte, in arrival order, every part accounted for: a balanced line deciding ahead, with misses.
+TEST(LineSimulation, RecordsHandedOnAsTheRunGoesAreTheRecordsKept) {
+  for (const auto& [file, parts] : {std::pair{"line-two-robots-balanced.toml", "line.stream.parts=30"},
+                                    std::pair{"line-mixed-types.toml", "line.stream.parts=40"}}) {
+    const auto line = scenario(file, {parts});
+    const auto kept = simulate_line(line);
+    std::ostringstream streamed;
+    write_parts_csv_header(streamed);
+    int handed = 0, last_id = -1;
+    const auto result = simulate_line(line, [&](const PartRecord& r) {
+      EXPECT_GT(r.part.id, last_id);
+      last_id = r.part.id;
+      ++handed;
+      write_parts_csv_row(r, line, streamed);
+    });
+    EXPECT_TRUE(result.parts.empty());
+    EXPECT_EQ(streamed.str(), parts_csv(kept)) << file;
+    EXPECT_EQ(handed, static_cast<int>(kept.parts.size()));
+    EXPECT_EQ(result.outcomes[0] + result.outcomes[1] + result.outcomes[2], handed);
+    EXPECT_EQ(line_summary_json(result).dump(), line_summary_json(kept).dump()) << file;
+    EXPECT_GT(result.outcomes[static_cast<std::size_t>(Outcome::missed)], 0) << file;
+  }
 }
 
 TEST(LineSimulation, TheQueueTracksPartsAcrossTheEncoderCountersWrap) {

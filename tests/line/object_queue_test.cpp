@@ -42,19 +42,18 @@ TEST(ObjectQueue, AnEntryLeavesOnceWithItsOutcomeAndReason) {
   queue.add({1, "a", 0.0, 0.0, 0.0, 0});
   queue.add({2, "b", 0.0, 0.0, 0.0, 500});
   queue.add({3, "gear", 0.0, 0.0, 0.0, 900});
-  EXPECT_TRUE(queue.remove(3, Outcome::rejected, "unknown", 1.0, 900));
-  EXPECT_TRUE(queue.remove(1, Outcome::served, "robot 1", 12.0, 9000));
+  const auto rejected = queue.remove(3, Outcome::rejected, "unknown", 1.0, 900);
+  const auto served = queue.remove(1, Outcome::served, "robot 1", 12.0, 9000);
   EXPECT_FALSE(queue.remove(1, Outcome::missed, "again", 13.0, 9100));  // already gone
   ASSERT_EQ(queue.entries().size(), 1u);
   EXPECT_EQ(queue.entries().front().id, 2);
   EXPECT_EQ(queue.find(1), nullptr);
-  ASSERT_EQ(queue.departures().size(), 2u);
-  const auto& served = queue.departures()[1];
-  EXPECT_EQ(served.entry.id, 1);
-  EXPECT_EQ(served.outcome, Outcome::served);
-  EXPECT_EQ(served.reason, "robot 1");
-  EXPECT_NEAR(served.position, 0.9, 1e-12);
-  EXPECT_STREQ(to_string(queue.departures()[0].outcome), "rejected");
+  ASSERT_TRUE(rejected && served);
+  EXPECT_EQ(served->entry.id, 1);
+  EXPECT_EQ(served->outcome, Outcome::served);
+  EXPECT_EQ(served->reason, "robot 1");
+  EXPECT_NEAR(served->position, 0.9, 1e-12);
+  EXPECT_STREQ(to_string(rejected->outcome), "rejected");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // serve the part at all, by when it must be at rest for it, and when it is at rest again. The rules
 // then only compare times, so every decision is explained by those numbers.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,27 @@ struct Decision {
 struct AllocationSettings {
   Rule rule = Rule::first_come;
   int lookahead = 6;  // balanced: how many parts (this one included) each decision plans over
+};
+
+// The rule applied part by part, in arrival order, as the parts come: it keeps when each robot is
+// back at rest from the decisions so far, and needs only the next few parts' candidates.
+class Allocator {
+ public:
+  Allocator(std::vector<std::string> robot_names, AllocationSettings settings);
+  // How many parts, the one to decide included, a decision looks at (fewer at the stream's end).
+  std::size_t parts_needed() const;
+  // Whether robot r's candidate for the next part can change its decision, from the candidates of
+  // the robots upstream of it (first come: none of them can serve it; fixed share: r's turn;
+  // balanced: always). A candidate not needed may be left unreachable. Valid with no part undecided.
+  bool needs(std::size_t r, std::span<const Candidate> upstream) const;
+  // The decision for parts.front(); parts[i][r]: the i-th part from it with robot r (upstream first).
+  Decision decide(std::span<const std::vector<Candidate>> parts);
+
+ private:
+  std::vector<std::string> names_;
+  AllocationSettings settings_;
+  std::vector<double> free_at_;  // s: each robot back at rest
+  std::size_t offered_ = 0;      // parts decided so far
 };
 
 // candidates[p][r]: part p (offered in arrival order) with robot r (upstream first); robot_names

@@ -4,6 +4,7 @@
 // and goes back to rest between parts, as the thesis's cycle does; which robot a part goes to is
 // the allocation rule's, from each robot's own cycle for that part (allocation.hpp).
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ struct PartRecord {
   std::optional<double> detection, observation;  // s
   double capture_position = 0.0;                 // m, belt frame: the centroid at the detection
   std::optional<int> robot;                      // index into the robots
+  std::optional<double> first_move;              // s, the serving robot's first move for it (its need time)
   std::optional<double> interception, sync_start, sync_end, back_at_rest;  // s, the serving robot's cycle
   std::optional<double> sync_error_rms, sync_error_max;                    // m
   Outcome outcome = Outcome::missed;
@@ -38,7 +40,8 @@ struct RobotFigures {
 
 struct LineResult {
   LineScenario scenario;          // what ran
-  std::vector<PartRecord> parts;  // in arrival order
+  std::vector<PartRecord> parts;  // in arrival order; empty when they went to a sink
+  std::array<int, 3> outcomes{};  // parts served, missed, rejected (indexed by Outcome)
   std::vector<RobotFigures> robots;
   double duration = 0.0;  // s, from t = 0 to the last part leaving the queue or robot at rest
   int queue_peak = 0;     // most entries in the object queue at once
@@ -58,7 +61,14 @@ struct PlacedCycle {
 };
 PlacedCycle place_cycle(const LineScenario& line, const LineRobot& robot, const StreamPart& part);
 
+// Called with each part's record once it is final, in arrival order.
+using PartSink = std::function<void(const PartRecord&)>;
+
 // The run; throws config::Error if a placed cycle does not validate (load_line_scenario checks this).
+// Keeps every record in LineResult::parts.
 LineResult simulate_line(const LineScenario& line);
+// The same run handing each record to `sink` and keeping none: memory stays flat however long the
+// stream (the parts still undecided or on the belt, and the figures).
+LineResult simulate_line(const LineScenario& line, const PartSink& sink);
 
 }  // namespace workcell::line

@@ -57,16 +57,15 @@ class ObjectQueue {
   // Where the entry is now, m along the belt from the camera station line, from the encoder.
   double position(const QueueEntry& entry, std::uint64_t reading) const;
   const QueueEntry* find(int id) const;
-  // Takes the entry out with its outcome; false when it is not in the queue.
-  bool remove(int id, Outcome outcome, std::string reason, double time, std::uint64_t reading);
+  // Takes the entry out with its outcome; none when it is not in the queue. The queue keeps no
+  // record of what left, so a long line's queue holds only the parts on the belt.
+  std::optional<Departure> remove(int id, Outcome outcome, std::string reason, double time, std::uint64_t reading);
   const std::vector<QueueEntry>& entries() const { return entries_; }
-  const std::vector<Departure>& departures() const { return departures_; }
   const EncoderCounter& counter() const { return counter_; }
 
  private:
   EncoderCounter counter_;
   std::vector<QueueEntry> entries_;
-  std::vector<Departure> departures_;
 };
 
 }  // namespace workcell::line

@@ -10,6 +10,9 @@ namespace workcell::line {
 
 // Fixed decimals, so the same run gives the same bytes.
 void write_parts_csv(const LineResult& result, std::ostream& out);
+// The same, a row at a time (a run's records handed to a sink).
+void write_parts_csv_header(std::ostream& out);
+void write_parts_csv_row(const PartRecord& record, const LineScenario& line, std::ostream& out);
 nlohmann::ordered_json line_summary_json(const LineResult& result);
 
 }  // namespace workcell::line
