@@ -14,6 +14,7 @@
 #include "workcell/line/line_scenario.hpp"
 #include "workcell/line/line_simulation.hpp"
 #include "workcell/line/output.hpp"
+#include "workcell/report/line_report.hpp"
 #include "workcell/sim/scenario.hpp"
 #include "workcell/sim/simulation.hpp"
 
@@ -28,21 +29,31 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
+// A line's report draws its first parts only: a chart of 10,000 parts would be neither readable
+// nor small.
+constexpr std::size_t kChartedParts = 200;
+
 // A line's outcome is its figures: parts missed are a result, not a failure, so it exits ok.
 void run_line(const SimulateOptions& o) {
   const auto line = line::load_line_scenario(o.scenario, o.overrides);
   const std::filesystem::path dir =
       o.out.empty() ? default_output_directory(line.output_directory, o.overrides) : std::filesystem::path(o.out);
   check_output_directory(dir);
-  const auto result = line::simulate_line(line);
-  const auto summary = line::line_summary_json(result);
+  nlohmann::ordered_json summary;
+  // The records go to parts.csv as the run finishes each: a long line runs in flat memory.
   write_output_directory(dir, [&](const std::filesystem::path& fresh) {
-    {
-      std::ofstream parts(fresh / "parts.csv", std::ios::binary);
-      line::write_parts_csv(result, parts);
-      if (!parts) throw std::runtime_error("cannot write " + (fresh / "parts.csv").string());
-    }
+    std::ofstream parts(fresh / "parts.csv", std::ios::binary);
+    line::write_parts_csv_header(parts);
+    std::vector<line::PartRecord> charted;  // the report's charts: the first parts
+    const auto result = line::simulate_line(line, [&](const line::PartRecord& r) {
+      line::write_parts_csv_row(r, line, parts);
+      if (charted.size() < kChartedParts) charted.push_back(r);
+    });
+    parts.close();
+    if (!parts) throw std::runtime_error("cannot write " + (fresh / "parts.csv").string());
+    summary = line::line_summary_json(result);
     write_file(fresh / "summary.json", summary.dump(2) + "\n");
+    write_file(fresh / "report.html", report::line_report_html(result, charted, summary));
     write_file(fresh / "run.json", run_json({o.scenario, o.overrides, line.inputs}, ExitStatus::ok));
   });
   if (o.quiet) return;

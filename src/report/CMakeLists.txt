@@ -17,6 +17,6 @@ foreach(asset js css)
 endforeach()
 configure_file(charting_library.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/charting_library.cpp @ONLY)
 
-workcell_module(report SOURCES plot.cpp html.cpp run_report.cpp ${CMAKE_CURRENT_BINARY_DIR}/charting_library.cpp
-  DEPENDS workcell_sim nlohmann_json::nlohmann_json fmt::fmt)
+workcell_module(report SOURCES plot.cpp html.cpp run_report.cpp line_report.cpp ${CMAKE_CURRENT_BINARY_DIR}/charting_library.cpp
+  DEPENDS workcell_sim workcell_line nlohmann_json::nlohmann_json fmt::fmt)
 target_include_directories(workcell_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -98,6 +98,21 @@ constexpr const char* kPlotScript = R"js(
 (function () {
   const dashes = {solid: [], dashed: [8, 4], dotted: [2, 3], dashdot: [10, 3, 2, 3]};
   let drawn = 0;
+  // Mode 2 joins a series' points across its gaps (its own clips them along x only, as if x were
+  // sorted): a series with gaps is drawn as its runs between them.
+  const runs = (u, i, i0, i1) => {
+    const [xs, ys] = u.data[i];
+    const [xKey, yKey] = u.series[i].facets.map(f => f.scale);
+    const stroke = new Path2D();
+    let pen = false;
+    for (let j = i0; j <= i1; j++) {
+      if (xs[j] == null || ys[j] == null) { pen = false; continue; }
+      const px = u.valToPos(xs[j], xKey, true), py = u.valToPos(ys[j], yKey, true);
+      if (pen) stroke.lineTo(px, py); else stroke.moveTo(px, py);
+      pen = true;
+    }
+    return {stroke, fill: null, clip: null, band: null, gaps: null, flags: 0};
+  };
   for (const fig of document.querySelectorAll('figure.plot')) {
     const spec = JSON.parse(fig.querySelector('script.plot-data').textContent);
     const host = fig.querySelector('.chart');
@@ -120,7 +135,7 @@ constexpr const char* kPlotScript = R"js(
         stroke: s.colour,
         width: 1.5,
         dash: dashes[s.dash],
-        paths: s.lines ? undefined : () => null,
+        paths: s.lines ? (s.y.includes(null) || s.x.includes(null) ? runs : undefined) : () => null,
         points: {show: s.points, size: 6, stroke: s.colour, fill: s.colour},
       }))),
       cursor: {drag: {x: true, y: true, uni: 30}},
