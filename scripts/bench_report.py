@@ -130,6 +130,10 @@ def full(runs):
     t.counters("DDS between processes, best effort, one way", "OneWayLatencyBetweenProcesses/status_best_effort"
                "/iterations:1/real_time", ["p50_us", "p99_us"], "µs")
     t.time("DDS write then read in one process", "WriteThenReadNextInProcess")
+    line = "BM_LineOneRobot/10000/iterations:1/real_time"
+    t.simulation("line of 10,000 parts (160,000 s), one PUMA kinematic arm, wall time", line)
+    t.counters("the same, largest resident size at part 1,000 and at the end", line,
+               ["peak_rss_mb_at_1000", "peak_rss_mb_at_end"], "MB")
     return t
 
 
