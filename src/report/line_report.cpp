@@ -19,9 +19,9 @@ void add_span(Series& s, double from, double to, double y) {
   s.y.insert(s.y.end(), {y, y, kGap});
 }
 
-// Each robot a row: busy from its cycle's first move to the synchronisation, synchronised,
-// returning to rest, idle between its parts.
-Figure gantt_figure(const line::LineResult& result, std::span<const line::PartRecord> parts) {
+}  // namespace
+
+Figure line_gantt_figure(const line::LineResult& result, std::span<const line::PartRecord> parts) {
   const auto& robots = result.scenario.robots;
   Figure f{"Robots (Gantt chart)", "time (s)", "robot", {}, {}};
   for (const auto& r : robots) f.y_categories.push_back(r.name);
@@ -46,9 +46,7 @@ Figure gantt_figure(const line::LineResult& result, std::span<const line::PartRe
   return f;
 }
 
-// Each part's position along the belt from its detection until it left the queue, by outcome,
-// with each robot's window as a band between two lines.
-Figure belt_figure(const line::LineResult& result, std::span<const line::PartRecord> parts) {
+Figure line_belt_figure(const line::LineResult& result, std::span<const line::PartRecord> parts) {
   const double v = result.scenario.belt_speed();
   Figure f{"Parts along the belt", "time (s)", "belt position (mm)", {}, {}};
   Series served{"served", {}, {}, "lines"}, missed{"missed", {}, {}, "lines"}, rejected{"rejected", {}, {}, "lines"};
@@ -66,8 +64,6 @@ Figure belt_figure(const line::LineResult& result, std::span<const line::PartRec
   }
   return f;
 }
-
-}  // namespace
 
 std::string line_report_html(const line::LineResult& result, std::span<const line::PartRecord> charted,
                              const nlohmann::ordered_json& summary) {
@@ -95,8 +91,8 @@ std::string line_report_html(const line::LineResult& result, std::span<const lin
   page.table({"robot", "served", "busy", "synchronised", "returning", "idle"}, robots);
   if (charted.size() < static_cast<std::size_t>(l["parts_arrived"].get<int>()))
     page.paragraph(fmt::format("The charts show the first {} parts.", charted.size()));
-  page.figure(gantt_figure(result, charted));
-  page.figure(belt_figure(result, charted));
+  page.figure(line_gantt_figure(result, charted));
+  page.figure(line_belt_figure(result, charted));
   return page.str();
 }
 

@@ -7,8 +7,17 @@
 #include <string>
 
 #include "workcell/line/line_simulation.hpp"
+#include "workcell/report/plot.hpp"
 
 namespace workcell::report {
+
+// The Gantt chart: a row per robot (y = its index), each state a series of spans [from, to]
+// separated by gaps: moving to the part (first move to synchronisation), synchronised, returning,
+// idle (from rest to its next first move, and to the end of the line).
+Figure line_gantt_figure(const line::LineResult& result, std::span<const line::PartRecord> parts);
+// Each part's belt position from its detection until it left the queue, a series per outcome
+// (served, missed, rejected), each robot's window as two limit markers.
+Figure line_belt_figure(const line::LineResult& result, std::span<const line::PartRecord> parts);
 
 // `charted`: the records the charts draw (a long line's first ones), in arrival order.
 std::string line_report_html(const line::LineResult& result, std::span<const line::PartRecord> charted,
