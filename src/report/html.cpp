@@ -44,10 +44,10 @@ std::string plain_text(const std::string& label) {
 }
 
 std::string series_json(const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
-                        std::string_view colour, std::string_view dash, bool lines, bool points) {
+                        std::string_view colour, std::string_view dash, bool lines, bool points, double width) {
   const auto n = std::min(x.size(), y.size());
-  return fmt::format(R"({{"title":{},"colour":"{}","dash":"{}","lines":{},"points":{},"x":{},"y":{}}})",
-                     nlohmann::json(plain_text(title)).dump(), colour, dash, lines, points, numbers_json(x, n),
+  return fmt::format(R"({{"title":{},"colour":"{}","dash":"{}","lines":{},"points":{},"width":{},"x":{},"y":{}}})",
+                     nlohmann::json(plain_text(title)).dump(), colour, dash, lines, points, width, numbers_json(x, n),
                      numbers_json(y, n));
 }
 
@@ -72,13 +72,13 @@ std::string plot_json(const Figure& f) {
     const auto& s = f.series[i];
     const bool points = s.style == "points" || s.style == "linespoints";
     if (!series.empty()) series += ',';
-    series += series_json(s.title, s.x, s.y, series_colour(i), "solid", s.style != "points", points);
+    series += series_json(s.title, s.x, s.y, series_colour(i), "solid", s.style != "points", points, s.line_width);
   }
   if (lo <= hi)
     for (const auto& m : f.markers) {
       if (!series.empty()) series += ',';
       series += series_json(m.title.empty() ? "0" : m.title, {lo, hi}, {m.y, m.y}, marker_colour(m.kind),
-                            canvas_dash(m.kind), true, false);
+                            canvas_dash(m.kind), true, false, 1.5);
     }
   const std::string json = fmt::format(
       R"({{"title":{},"x_label":{},"y_label":{},"height":{},"y_categories":{},"series":[{}]}})",
@@ -133,7 +133,7 @@ constexpr const char* kPlotScript = R"js(
       series: [{}].concat(spec.series.map(s => ({
         label: s.title,
         stroke: s.colour,
-        width: 1.5,
+        width: s.width,
         dash: dashes[s.dash],
         paths: s.lines ? (s.y.includes(null) || s.x.includes(null) ? runs : undefined) : () => null,
         points: {show: s.points, size: 6, stroke: s.colour, fill: s.colour},

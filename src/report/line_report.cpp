@@ -42,6 +42,7 @@ Figure line_gantt_figure(const line::LineResult& result, std::span<const line::P
   }
   for (std::size_t k = 0; k < robots.size(); ++k)
     add_span(idle, rest_since[k], std::max(end, rest_since[k]), static_cast<double>(k));
+  for (auto* s : {&busy, &synchronised, &returning, &idle}) s->line_width = 10;
   f.series = {busy, synchronised, returning, idle};
   return f;
 }

@@ -62,8 +62,8 @@ std::string script_for(const Figure& f) {
   std::string plot;
   for (std::size_t i = 0; i < f.series.size(); ++i) {
     plot += plot.empty() ? "plot " : ", ";
-    plot += fmt::format("$d{} using 1:2 with {} lw 1.5 lc rgb '{}' title {}", i, f.series[i].style, series_colour(i),
-                        quoted(f.series[i].title));
+    plot += fmt::format("$d{} using 1:2 with {} lw {} lc rgb '{}' title {}", i, f.series[i].style,
+                        f.series[i].line_width, series_colour(i), quoted(f.series[i].title));
   }
   for (const auto& m : f.markers) {
     plot += plot.empty() ? "plot " : ", ";

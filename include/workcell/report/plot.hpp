@@ -10,6 +10,7 @@ struct Series {
   std::string title;
   std::vector<double> x, y;
   std::string style = "lines";  // a gnuplot style: lines, points, linespoints, steps
+  double line_width = 1.5;      // px on the page, gnuplot's lw on paper (a Gantt chart's bars: thick)
 };
 
 struct Marker {  // a horizontal reference line
