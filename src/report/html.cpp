@@ -44,10 +44,10 @@ std::string plain_text(const std::string& label) {
 }
 
 std::string series_json(const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
-                        std::string_view colour, std::string_view dash, bool lines, bool points) {
+                        std::string_view colour, std::string_view dash, bool lines, bool points, double width) {
   const auto n = std::min(x.size(), y.size());
-  return fmt::format(R"({{"title":{},"colour":"{}","dash":"{}","lines":{},"points":{},"x":{},"y":{}}})",
-                     nlohmann::json(plain_text(title)).dump(), colour, dash, lines, points, numbers_json(x, n),
+  return fmt::format(R"({{"title":{},"colour":"{}","dash":"{}","lines":{},"points":{},"width":{},"x":{},"y":{}}})",
+                     nlohmann::json(plain_text(title)).dump(), colour, dash, lines, points, width, numbers_json(x, n),
                      numbers_json(y, n));
 }
 
@@ -72,13 +72,13 @@ std::string plot_json(const Figure& f) {
     const auto& s = f.series[i];
     const bool points = s.style == "points" || s.style == "linespoints";
     if (!series.empty()) series += ',';
-    series += series_json(s.title, s.x, s.y, series_colour(i), "solid", s.style != "points", points);
+    series += series_json(s.title, s.x, s.y, series_colour(i), "solid", s.style != "points", points, s.line_width);
   }
   if (lo <= hi)
     for (const auto& m : f.markers) {
       if (!series.empty()) series += ',';
       series += series_json(m.title.empty() ? "0" : m.title, {lo, hi}, {m.y, m.y}, marker_colour(m.kind),
-                            canvas_dash(m.kind), true, false);
+                            canvas_dash(m.kind), true, false, 1.5);
     }
   const std::string json = fmt::format(
       R"({{"title":{},"x_label":{},"y_label":{},"height":{},"y_categories":{},"series":[{}]}})",
@@ -98,6 +98,21 @@ constexpr const char* kPlotScript = R"js(
 (function () {
   const dashes = {solid: [], dashed: [8, 4], dotted: [2, 3], dashdot: [10, 3, 2, 3]};
   let drawn = 0;
+  // Mode 2 joins a series' points across its gaps (its own clips them along x only, as if x were
+  // sorted): a series with gaps is drawn as its runs between them.
+  const runs = (u, i, i0, i1) => {
+    const [xs, ys] = u.data[i];
+    const [xKey, yKey] = u.series[i].facets.map(f => f.scale);
+    const stroke = new Path2D();
+    let pen = false;
+    for (let j = i0; j <= i1; j++) {
+      if (xs[j] == null || ys[j] == null) { pen = false; continue; }
+      const px = u.valToPos(xs[j], xKey, true), py = u.valToPos(ys[j], yKey, true);
+      if (pen) stroke.lineTo(px, py); else stroke.moveTo(px, py);
+      pen = true;
+    }
+    return {stroke, fill: null, clip: null, band: null, gaps: null, flags: 0};
+  };
   for (const fig of document.querySelectorAll('figure.plot')) {
     const spec = JSON.parse(fig.querySelector('script.plot-data').textContent);
     const host = fig.querySelector('.chart');
@@ -118,9 +133,9 @@ constexpr const char* kPlotScript = R"js(
       series: [{}].concat(spec.series.map(s => ({
         label: s.title,
         stroke: s.colour,
-        width: 1.5,
+        width: s.width,
         dash: dashes[s.dash],
-        paths: s.lines ? undefined : () => null,
+        paths: s.lines ? (s.y.includes(null) || s.x.includes(null) ? runs : undefined) : () => null,
         points: {show: s.points, size: 6, stroke: s.colour, fill: s.colour},
       }))),
       cursor: {drag: {x: true, y: true, uni: 30}},
