@@ -149,7 +149,7 @@ void CycleTask::step(const Release& release) {
     if (const auto o = target_offset_->latest()) offset = o->value;
   if (observation_) {
     part = observation_->position +
-           Vec3(static_cast<double>(counts - observation_->belt_counts) * belt_.resolution(), 0.0, 0.0);
+           Vec3(belt_speed_.travel_since(observation_->belt_counts, belt_.resolution()), 0.0, 0.0);
     if (offset) *part += offset->offset;
   }
 
@@ -157,7 +157,7 @@ void CycleTask::step(const Release& release) {
   // a refusal) and go back, rather than chase it.
   const bool tracking = phase_ == CyclePhase::wait || phase_ == CyclePhase::intercept ||
                         phase_ == CyclePhase::transition || phase_ == CyclePhase::synchronise;
-  if (tracking && belt_speed < 0.0) {
+  if (tracking && belt.reversed) {
     Reason why{Reason::Code::belt_reversed};
     why.values = {belt_speed, now};
     if (events_.track_start_time) {

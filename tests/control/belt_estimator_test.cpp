@@ -102,6 +102,73 @@ TEST(BeltEstimator, TheKalmanFilterFollowsASpeedStepWithinHalfASecond) {
   EXPECT_LT(settled.max_kalman, 1e-3);
 }
 
+TEST(BeltEstimator, AfterAnAbruptStopTheKalmanFilterRestartsItsSpeedAndSeesNoReversal) {
+  // Stop-restart's belt: 100 mm/s to 0 in about 10 ms. The random walk cannot explain the first
+  // short reading; the filter restarts the speed from the readings and is within 1 mm/s of the
+  // stopped belt two samples on (the window of 4 needs 4), and a settled estimate either side of 0
+  // on a belt that stands still is not a belt running backwards.
+  cell::ConveyorConfig config;
+  config.nominal_speed = 0.1;
+  config.profile = cell::ConveyorConfig::Profile::stop_restart;
+  config.stop_time = 2.0;
+  config.restart_time = 3.0;
+  config.max_acceleration = 10.0;
+  cell::Conveyor belt(config);
+  const cell::BeltEncoder encoder(kResolution);
+  BeltEstimatorConfig c;
+  c.method = BeltEstimatorConfig::Method::kalman;
+  BeltEstimator kalman(c);
+  double worst_stopped = 0.0;
+  for (int k = 0; k * kTau < 2.9; ++k) {
+    const double t = k * kTau;
+    while (belt.time() < t - 1e-12) belt.advance(belt.time() + kFineStep);
+    const auto est = kalman.update(encoder.counts(belt.position()), kResolution, t);
+    EXPECT_FALSE(est.reversed) << t;
+    if (t > 2.0 + 3 * kTau) worst_stopped = std::max(worst_stopped, std::abs(est.speed));
+  }
+  EXPECT_LT(worst_stopped, 1e-3);
+}
+
+TEST(BeltEstimator, ABeltRunningBackwardsIsReportedByBoth) {
+  BeltEstimatorConfig c;
+  BeltEstimator window(c);
+  c.method = BeltEstimatorConfig::Method::kalman;
+  BeltEstimator kalman(c);
+  bool window_saw = false, kalman_saw = false;
+  for (int k = 0; k < 40; ++k) {
+    // 100 mm/s forward for 20 samples, then 50 mm/s backwards.
+    const double mm = k < 20 ? 100 * k * kTau : 100 * 20 * kTau - 50 * (k - 20) * kTau;
+    const auto counts = static_cast<std::int64_t>(std::floor(mm * 1e-3 / kResolution));
+    const bool w = window.update(counts, kResolution, k * kTau).reversed;
+    const bool f = kalman.update(counts, kResolution, k * kTau).reversed;
+    if (k < 20) {
+      EXPECT_FALSE(w || f) << k;
+    } else {
+      window_saw |= w;
+      kalman_saw |= f;
+    }
+  }
+  EXPECT_TRUE(window_saw);
+  EXPECT_TRUE(kalman_saw);
+}
+
+TEST(BeltEstimator, ThePartsTravelIsTheReadingsForTheWindowAndTheFilteredPositionsForKalman) {
+  BeltEstimatorConfig c;
+  BeltEstimator window(c);
+  c.method = BeltEstimatorConfig::Method::kalman;
+  BeltEstimator kalman(c);
+  for (int k = 0; k <= 100; ++k) {
+    // 0.1 m/s with a 0.1 mm encoder: 28.8 counts a sample, each reading floored.
+    const auto counts = static_cast<std::int64_t>(std::floor(0.1 * k * kTau / kResolution));
+    window.update(counts, kResolution, k * kTau);
+    kalman.update(counts, kResolution, k * kTau);
+  }
+  const auto now = static_cast<std::int64_t>(std::floor(0.1 * 100 * kTau / kResolution));
+  EXPECT_DOUBLE_EQ(window.travel_since(now - 50, kResolution), 50 * kResolution);
+  // The filter's position is the true one within a fraction of a count.
+  EXPECT_NEAR(kalman.travel_since(0, kResolution), 0.1 * 100 * kTau - kResolution / 2, 0.3 * kResolution);
+}
+
 TEST(BeltEstimator, ReadingsAtTheSameTimeChangeNothing) {
   BeltEstimatorConfig c;
   c.method = BeltEstimatorConfig::Method::kalman;

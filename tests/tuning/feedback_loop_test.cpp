@@ -75,6 +75,32 @@ TEST(FeedbackLoop, AboveTheUltimateGainItOscillates) {
   EXPECT_LT(calm.growth, 1.0);
 }
 
+TEST(FeedbackLoop, TheKalmanBeltEstimatorIsNoWorseThanTheWindow) {
+  // The thesis's error sources, tuned PI at 100 mm/s. Measured: window RMS 0.133, max 0.391, p-p
+  // 0.78 mm; kalman 0.125, 0.378, 0.74 mm. The speed's noise is not what limits the error here.
+  const auto window = run("thesis-cell-feedback");
+  const auto kalman = run("thesis-cell-feedback", {"controller.belt_estimator=kalman"});
+  ASSERT_EQ(window.summary.status, "ok") << window.summary.reason;
+  ASSERT_EQ(kalman.summary.status, "ok") << kalman.summary.reason;
+  const auto &w = *window.summary.sync_error, &k = *kalman.summary.sync_error;
+  EXPECT_LE(k.rms, w.rms);
+  EXPECT_LE(k.max, w.max);
+  EXPECT_LE(k.peak_to_peak, w.peak_to_peak);
+  EXPECT_NE(k.rms, w.rms);  // the estimator was in the loop
+}
+
+TEST(FeedbackLoop, WithTheKalmanBeltEstimatorStopRestartStillRecovers) {
+  // Fig. 4.21's stop: the filter restarts its speed when the stop shows and sees no reversal in
+  // its settling either side of 0 (before it did, and the robot gave up). The error's peak is the
+  // stop itself (τa of commands already under way), 9.46 mm with either; the RMS no worse.
+  const auto window = run("stop-restart");
+  const auto kalman = run("stop-restart", {"controller.belt_estimator=kalman"});
+  EXPECT_EQ(kalman.summary.status, window.summary.status) << kalman.summary.reason;
+  const auto &w = *window.summary.sync_error, &k = *kalman.summary.sync_error;
+  EXPECT_LE(k.max, w.max + 1e-6);
+  EXPECT_LE(k.rms, w.rms);
+}
+
 TEST(FeedbackLoop, NeverDrivesACommandBeyondTheRobotsLimits) {
   // A wildly unstable gain: the correction stays inside its limits, moves at most 1 mm a sample,
   // and the command guard never has to clip; the robot never faults.

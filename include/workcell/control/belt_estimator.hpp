@@ -5,7 +5,9 @@
 // on position and speed, the speed a random walk (the drive regulates it, but to a setpoint the
 // controller does not know) and each reading the true position quantised (variance resolution²/12
 // plus the encoder's own noise): it averages the quantisation out while it follows the drive's
-// slow wander, and it exposes its innovation (the reading less its prediction) for the trace.
+// slow wander, and it exposes its innovation (the reading less its prediction) for the trace. A
+// reading the random walk cannot explain (beyond kManoeuvreGate σ: the belt stopped, restarted or
+// stepped) restarts the speed from the readings, as at the start, so the filter does not lag it.
 // Every update is a few dozen flops, without allocation.
 #include <array>
 #include <cstdint>
@@ -27,6 +29,9 @@ struct BeltEstimatorConfig {
 struct BeltEstimate {
   double speed = 0.0;       // m/s; 0 before two readings
   double innovation = 0.0;  // m, the last reading less its prediction (kalman; 0 for window)
+  // The belt runs backwards: the speed is negative (window), and the reading fell (kalman, whose
+  // speed settles around 0 on a stopped belt, either side of it).
+  bool reversed = false;
 };
 
 class BeltEstimator {
@@ -35,6 +40,8 @@ class BeltEstimator {
   // A reading: `counts` of `resolution` m each at `time` s (times increase).
   BeltEstimate update(std::int64_t counts, double resolution, double time);
   const BeltEstimate& latest() const { return latest_; }
+  // The belt's travel from a reading of `counts` to the latest update, m.
+  double travel_since(std::int64_t counts, double resolution) const;
 
  private:
   BeltEstimate window(std::int64_t counts, double resolution, double time);
@@ -49,7 +56,9 @@ class BeltEstimator {
   };
   std::array<Reading, BeltEstimatorConfig::kMaxWindow + 1> history_{};
   std::size_t size_ = 0, start_ = 0;
+  std::int64_t counts_ = 0;  // the latest reading
   // kalman: the state (position m, speed m/s), its covariance and the last reading's time.
+  static constexpr double kManoeuvreGate = 5.0;  // σ of the innovation
   bool started_ = false;
   double position_ = 0.0, speed_ = 0.0;
   double p00_ = 0.0, p01_ = 0.0, p11_ = 0.0;
