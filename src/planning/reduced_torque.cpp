@@ -84,7 +84,13 @@ EllipseSolution solve_virtual_interception_linearised(const EllipseProblem& p, c
   // w = |x_vo|, σ = sign x_vo (4.36; the thesis writes σ = +1 and + V_r in CC, erratum 4). Every
   // positive root of every segment is a candidate; the least residual of (4.32) wins (step 5,
   // with x_vo − C1 as in (4.29)).
+  // Chasing the part (σ = +1), the w² coefficient is E(α ≈ 1) − V_r/v_c ≈ 1 − V_r/v_c: once that is
+  // within the linearised E's error (a few %), its sign and the root are the fit's, not the cell's.
+  constexpr double kNearlyEqual = 0.05;
+  const bool nearly_equal = std::abs(ratio - 1.0) <= kNearlyEqual;
+  const Refusal degenerate{Refusal::Code::speeds_nearly_equal, {p.robot_speed, p.belt_speed, std::abs(ratio - 1.0)}};
   std::optional<double> best;
+  bool best_chases = false;
   double best_residual = std::numeric_limits<double>::infinity();
   for (int seg = 0; seg < e.segments(); ++seg) {
     const auto line = e.line(seg, p.beta);
@@ -103,10 +109,12 @@ EllipseSolution solve_virtual_interception_linearised(const EllipseProblem& p, c
         if (std::abs(residual) < best_residual) {
           best_residual = std::abs(residual);
           best = x;
+          best_chases = sigma > 0.0;
         }
       }
     }
   }
+  if (nearly_equal && (!best || best_chases)) return {std::nullopt, degenerate};
   if (!best) return {std::nullopt, Refusal{Refusal::Code::no_linearised_root, {}}};
   return {best, {}};
 }

@@ -23,6 +23,13 @@ std::string describe(const Refusal& r) {
     case Refusal::Code::no_linearised_root:
       return "no root of the linearised interception equation (4.37) with a horizontal reach larger than the descent "
              "(the thesis's form of E needs a > b)";
+    case Refusal::Code::speeds_nearly_equal:
+      return fmt::format(
+          "the robot's cruise speed V_r = {:.1f} mm/s is within {:.1f} % of the belt's speed v_c = {:.1f} "
+          "mm/s: the linearised interception equation (4.37) degenerates (its w² coefficient is within "
+          "the linearised E's error of zero) and has no reliable root; use the exact solver "
+          "(path.solver = \"exact\") or a robot speed further from the belt's",
+          v[0] * 1e3, v[2] * 100, v[1] * 1e3);
   }
   return "unknown path refusal";
 }

@@ -108,6 +108,29 @@ TEST(VirtualInterception, NoSolutionForASlowRobot) {
   EXPECT_NE(describe(*sol.refusal).find("4.29"), std::string::npos);
 }
 
+TEST(VirtualInterception, ARobotBarelyFasterThanTheBeltIsRefusedForWhatItIs) {
+  // Chasing a part 50 mm downstream with V_r 2 % above v_c: the meeting exists (2.5 m on), but the
+  // linearised quadratic's w² coefficient, 1 − V_r/v_c, is within its fit's error of zero. The
+  // refusal says so and names the way out, not a downstream limit the fit's root happens to pass.
+  const auto p = thesis_like(0.05, 0.08, -0.15, kHalfPi, 0.196, 0.2);
+  ASSERT_TRUE(solve_virtual_interception_exact(p).x_vo);
+  const auto sol = solve_virtual_interception_linearised(p, LinearisedEllipticE(3));
+  EXPECT_FALSE(sol.x_vo);
+  ASSERT_TRUE(sol.refusal);
+  EXPECT_EQ(sol.refusal->code, Refusal::Code::speeds_nearly_equal);
+  const auto text = describe(*sol.refusal);
+  EXPECT_NE(text.find("V_r = 200.0 mm/s is within 2.0 % of the belt's speed v_c = 196.0 mm/s"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("exact solver"), std::string::npos) << text;
+  // Far from V_r = v_c the same chase is solved, and head-on (the part upstream) even at 2 %.
+  EXPECT_TRUE(
+      solve_virtual_interception_linearised(thesis_like(0.05, 0.08, -0.15, kHalfPi, 0.1, 0.2), LinearisedEllipticE(3))
+          .x_vo);
+  EXPECT_TRUE(
+      solve_virtual_interception_linearised(thesis_like(-0.9, 0.08, -0.15, kHalfPi, 0.196, 0.2), LinearisedEllipticE(3))
+          .x_vo);
+}
+
 TEST(VirtualInterception, LinearisedSolverErrorShrinksWithSegments) {
   // Under the thesis's design conditions (y_mo ≈ z_mo, small y_mo/x_vo) what is left is the
   // linearisation of E: its error in x_vo falls with the number of segments, and with three or

@@ -13,6 +13,7 @@ struct Refusal {
     cannot_catch_up,             // the part is past the command. values: C1 (m), V_r, v_c (m/s)
     no_elliptical_interception,  // (4.29) has no root. values: V_r, v_c (m/s)
     no_linearised_root,          // (4.37) has no usable root
+    speeds_nearly_equal,         // (4.37) degenerate, V_r/v_c near 1. values: V_r, v_c (m/s), |V_r/v_c − 1|
   };
   Code code = Code::robot_slower_than_belt;
   std::array<double, 5> values{};
