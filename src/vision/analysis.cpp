@@ -80,11 +80,10 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Convex hull, counter-clockwise in a y-up sense (monotone chain).
-std::vector<Vec2> hull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(),
-            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
+// Convex hull, counter-clockwise in a y-up sense, starting at the least (x, y) (monotone chain).
+// The points come in order of y and, at equal y, of decreasing x: the lexicographic order of the
+// plane turned by a right angle, which leaves every turn's sense as it was.
+std::vector<Vec2> hull(const std::vector<Vec2>& p) {
   if (p.size() < 3) return p;
   std::vector<Vec2> h(2 * p.size());
   std::size_t k = 0;
@@ -97,6 +96,10 @@ std::vector<Vec2> hull(std::vector<Vec2> p) {
     h[k++] = p[i];
   }
   h.resize(k - 1);
+  const auto least = std::min_element(h.begin(), h.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  std::rotate(h.begin(), least, h.end());
   return h;
 }
 
@@ -149,16 +152,28 @@ void Analyzer::describe(const Blob& blob, Sighting& s) const {
   const Vec2 hi((blob.right.index + 1) * sx, (blob.bottom.index + 1) * sy);
   s.bounding = {(lo + hi) / 2, hi - lo, 0.0};
   s.parameters = rectangle_parameters(blob, geometry_.mm_per_px);
-  std::vector<Vec2> corners;
+  // The pixel squares' corners on the outline: of those on one row boundary (a level), only the
+  // outermost two can be on the hull. Listed level by level, they need no sort.
+  const std::size_t levels = static_cast<std::size_t>(blob.bottom.index - blob.top.index) + 2;
+  std::vector<double> left(levels, INFINITY), right(levels, -INFINITY);
   for (std::uint32_t i = blob.edge_begin; i < blob.edge_end; ++i) {
     const EdgeSample& e = components_.edges[i];
     if (!e.along_row) continue;
     const double x = e.x2 * sx / 2;
-    const double y = (e.y2 - 1) * sy / 2;
-    corners.emplace_back(x, y);
-    corners.emplace_back(x, y + sy);
+    const std::size_t level = static_cast<std::size_t>((e.y2 - 1) / 2 - blob.top.index);  // the row's top
+    for (std::size_t l = level; l <= level + 1; ++l) {
+      left[l] = std::min(left[l], x);
+      right[l] = std::max(right[l], x);
+    }
   }
-  s.circumscribing = least_area_rectangle(hull(std::move(corners)));
+  std::vector<Vec2> corners;
+  for (std::size_t l = 0; l < levels; ++l) {
+    if (!(left[l] <= right[l])) continue;
+    const double y = (blob.top.index + static_cast<double>(l)) * sy;
+    corners.emplace_back(right[l], y);
+    if (left[l] < right[l]) corners.emplace_back(left[l], y);
+  }
+  s.circumscribing = least_area_rectangle(hull(corners));
 }
 
 void Analyzer::identify(const Blob& blob, Sighting& s) {
