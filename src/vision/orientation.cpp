@@ -182,13 +182,17 @@ class Fitter {
   Fitter(const ContourModel& model, std::span<const FitSample> samples, double magnification, const Vec2& mm_per_px,
          const FitOptions& options)
       : model_(model),
-        samples_(samples),
         k_(magnification),
         per_k_(1 / magnification),
         options_(options),
-        clip2_(options.clip * options.clip),
-        variance_row_(mm_per_px.x() * mm_per_px.x() / 12),
-        variance_column_(mm_per_px.y() * mm_per_px.y() / 12) {}
+        clip2_(options.clip * options.clip) {
+    const double variance_row = mm_per_px.x() * mm_per_px.x() / 12;
+    const double variance_column = mm_per_px.y() * mm_per_px.y() / 12;
+    samples_.reserve(samples.size());
+    for (const FitSample& f : samples)
+      samples_.push_back(f.along_row ? Sample{f.p_mm, Vec2(1, 0), variance_row}
+                                     : Sample{f.p_mm, Vec2(0, 1), variance_column});
+  }
 
   // A pose with its rotation worked out once for all samples.
   struct Pose {
@@ -197,7 +201,15 @@ class Fitter {
     Pose(double theta, const Vec2& position) : c(std::cos(theta)), s(std::sin(theta)), t(position) {}
   };
 
-  Residual residual(const FitSample& f, const Pose& pose) const {
+  // A sample with what its sampling line implies, worked out once: row and column samples come
+  // mixed in no pattern, so choosing per evaluation would be a branch mispredicted at every turn.
+  struct Sample {
+    Vec2 p_mm;
+    Vec2 line;        // the sampling line's direction, (1, 0) along a row or (0, 1) along a column
+    double variance;  // σ² of the sample's position along it
+  };
+
+  Residual residual(const Sample& f, const Pose& pose) const {
     const double c = pose.c;
     const double s = pose.s;
     const Vec2 d = f.p_mm - pose.t;
@@ -207,8 +219,8 @@ class Fitter {
     const double dist = model_.distance(q, g) * k_;
     const Vec2 m(c * g.x() + s * g.y(), s * g.x() - c * g.y());  // R(θ) · diag(1, −1) · g
     const double m2 = m.squaredNorm();
-    const double across = f.along_row ? m.x() : m.y();
-    const double weight = 1 / ((f.along_row ? variance_row_ : variance_column_) * std::max(0.09 * m2, across * across));
+    const double across = m.dot(f.line);  // m.x() or m.y() exactly: the other term is ±0
+    const double weight = 1 / (f.variance * std::max(0.09 * m2, across * across));
     return {dist, dist * dist * m2 * weight, m, weight};
   }
 
@@ -219,7 +231,7 @@ class Fitter {
     std::size_t next = 0;  // index of the next sample to add
 
     void add(double z2, double clip2) {
-      if (z2 < clip2) ++in;
+      in += z2 < clip2;  // no branch: in a coarse search, inliers and outliers alternate
       sum += std::min(z2, clip2);
       ++n;
     }
@@ -315,7 +327,7 @@ class Fitter {
       int used = 0;
       const Pose pose(theta, t);
       for (std::size_t i = 0; i < samples_.size(); i += stride) {
-        const FitSample& f = samples_[i];
+        const Sample& f = samples_[i];
         const Residual r = residual(f, pose);
         tally.add(r.z2, clip2_);
         if (r.z2 > clip * clip) continue;
@@ -353,11 +365,10 @@ class Fitter {
 
  private:
   const ContourModel& model_;
-  std::span<const FitSample> samples_;
+  std::vector<Sample> samples_;
   double k_, per_k_;
   FitOptions options_;
   double clip2_;
-  double variance_row_, variance_column_;
 };
 
 }  // namespace
