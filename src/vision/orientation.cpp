@@ -95,7 +95,8 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
   origin_ = lo - Vec2::Constant(band_mm);
   nx_ = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * band_mm) / cell_mm)) + 1;
   ny_ = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * band_mm) / cell_mm)) + 1;
-  d_.assign(static_cast<std::size_t>(nx_) * ny_, static_cast<float>(band_mm));
+  // Built in single precision, as tabulated; stored widened (exactly), converted once, not per look-up.
+  std::vector<float> d(static_cast<std::size_t>(nx_) * ny_, static_cast<float>(band_mm));
 
   // The sign, row by row: nodes inside the material are negative.
   const auto& regions = part.regions();
@@ -121,7 +122,7 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
       if (!in) continue;
       const int i0 = std::max(0, static_cast<int>(std::ceil((crossings[c].first - origin_.x()) / cell_mm)));
       const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((crossings[c + 1].first - origin_.x()) / cell_mm)));
-      for (int i = i0; i <= i1; ++i) d_[static_cast<std::size_t>(j) * nx_ + i] = -static_cast<float>(band_mm);
+      for (int i = i0; i <= i1; ++i) d[static_cast<std::size_t>(j) * nx_ + i] = -static_cast<float>(band_mm);
     }
   }
   // The magnitude: distance to the nearest outline piece within the band.
@@ -139,10 +140,11 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
         const Vec2 p = origin_ + Vec2(i, j) * cell_mm;
         const double t = std::clamp((p - s.a).dot(e) / len2, 0.0, 1.0);
         const float dist = static_cast<float>((p - s.a - t * e).norm());
-        float& cell = d_[static_cast<std::size_t>(j) * nx_ + i];
+        float& cell = d[static_cast<std::size_t>(j) * nx_ + i];
         if (dist < std::abs(cell)) cell = std::copysign(dist, cell);
       }
   }
+  d_.assign(d.begin(), d.end());
   // The second moments about the centroid, by Green's theorem over the true outline.
   double xx = 0, yy = 0, xy = 0;
   for (const auto& s : part.boundary()) {

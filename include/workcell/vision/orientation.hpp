@@ -86,7 +86,7 @@ class ContourModel {
   double band_mm_;
   Vec2 origin_;  // part-frame position of grid node (0, 0)
   int nx_ = 0, ny_ = 0;
-  std::vector<float> d_;
+  std::vector<double> d_;  // single-precision values
   PrincipalAxis principal_axis_{0, 0};
 };
 
