@@ -70,6 +70,17 @@ std::string_view describe(IkFailure failure) {
   return "unknown";
 }
 
+void Kinematics::prepare_inverse() {
+  const Vec3& w3 = axis_[2];
+  wrist_from_axis3_ = wrist_home_ - point_[2];
+  const Vec3 u3p = wrist_from_axis3_ - w3 * w3.dot(wrist_from_axis3_);
+  const Vec3 v3p = (shoulder_ - point_[2]) - w3 * w3.dot(shoulder_ - point_[2]);
+  wrist_axial_ = w3.dot(wrist_home_ - shoulder_);
+  folded_ = rotation_between(w3, u3p, v3p).theta;
+  normal12_ = axis_[0].cross(axis_[1]);
+  normal45_ = axis_[3].cross(axis_[4]);
+}
+
 IkSolutions Kinematics::inverse(const Pose& target, const SingularityThresholds& thresholds) const {
   return solve(target, {}, thresholds, nullptr);
 }
@@ -85,10 +96,7 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
   const double vertical = w1.dot(Vec3::UnitZ());
 
   // Joint 3: rotate the wrist centre about axis 3 until it is as far from the shoulder as the target.
-  const Vec3 u3 = wrist_home_ - point_[2];
-  const Vec3 u3p = u3 - w3 * w3.dot(u3), v3p = (shoulder_ - point_[2]) - w3 * w3.dot(shoulder_ - point_[2]);
-  const double axial = w3.dot(wrist_home_ - shoulder_);
-  const double across2 = (wrist - shoulder_).squaredNorm() - axial * axial;
+  const double across2 = (wrist - shoulder_).squaredNorm() - wrist_axial_ * wrist_axial_;
   const double cos_phi = (forearm_ * forearm_ + upper_arm_ * upper_arm_ - across2) / (2.0 * forearm_ * upper_arm_);
   if (cos_phi > 1.0 + kReachTolerance) {
     out.failure = IkFailure::too_close;
@@ -100,13 +108,11 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
   }
   const double phi = std::acos(std::clamp(cos_phi, -1.0, 1.0));
   const double elbow_measure = std::sin(phi);
-  const Angle folded = rotation_between(w3, u3p, v3p);
 
   // Joints 1 and 2: the two elbow roots put the wrist centre (p3, from the shoulder) at the same
   // distance from the shoulder and the same height along axis 2, so they share the shoulder
   // subproblem and joint 1.
   const Vec3 to_wrist = wrist - shoulder_;
-  const Vec3 w12 = w1.cross(w2);
   std::array<double, 2> theta3{}, c3{}, s3{};
   std::array<Vec3, 2> p3;
   std::array<bool, 2> elbow_solved{};
@@ -114,10 +120,10 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
   const auto elbow = [&](std::size_t e) {
     if (elbow_solved[e]) return;
     elbow_solved[e] = true;
-    theta3[e] = wrap(folded.theta + (e == 0 ? phi : -phi));
+    theta3[e] = wrap(folded_ + (e == 0 ? phi : -phi));
     c3[e] = std::cos(theta3[e]);
     s3[e] = std::sin(theta3[e]);
-    p3[e] = rotate(w3, c3[e], s3[e], u3) + point_[2] - shoulder_;
+    p3[e] = rotate(w3, c3[e], s3[e], wrist_from_axis3_) + point_[2] - shoulder_;
   };
   elbow(0);
   const TwoAxes sh = two_axes(w1, w2, p3[0], to_wrist);
@@ -128,11 +134,10 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
   const double gamma = std::sqrt(std::max(0.0, sh.gamma_squared));
 
   const Vec3 g6 = g.rotation * w6, g5 = g.rotation * w5;
-  const Vec3 w45 = w4.cross(w5);
   for (const int arm_sign : {1, -1}) {
     const bool right = sh.beta * arm_sign * vertical > 0;
     if (filter.right && *filter.right != right) continue;
-    const Vec3 z = sh.alpha * w1 + sh.beta * w2 + arm_sign * gamma * w12;
+    const Vec3 z = sh.alpha * w1 + sh.beta * w2 + arm_sign * gamma * normal12_;
     const Angle a1 = rotation_between(w1, z, to_wrist);
     for (std::size_t e = 0; e < 2; ++e) {
       const int elbow_sign = e == 0 ? 1 : -1;
@@ -149,7 +154,7 @@ IkSolutions Kinematics::solve(const Pose& target, const ConfigurationFilter& fil
       const double gamma_w = std::sqrt(std::max(0.0, wr.gamma_squared));
       for (const int wrist_sign : {-1, 1}) {
         if (filter.flip && *filter.flip != (wrist_sign > 0)) continue;
-        const Vec3 zw = wr.alpha * w4 + wr.beta * w5 + wrist_sign * gamma_w * w45;
+        const Vec3 zw = wr.alpha * w4 + wr.beta * w5 + wrist_sign * gamma_w * normal45_;
         const Angle a5 = rotation_between(w5, w6, zw);
         const Angle a4 = rotation_between(w4, zw, v6);
         const Vec3 t6 = rotate(w5, a5.c, -a5.s, rotate(w4, a4.c, -a4.s, v5));
@@ -188,10 +193,17 @@ std::optional<IkSolution> Kinematics::nearest(const Pose& target, const Joints& 
   for (std::size_t index = 0; index < filled.size(); ++index) {
     if (!filled[index]) continue;
     const IkSolution& s = all.solution[index];
-    IkSolution moved = s;
+    Joints moved;
     bool fits = true;
     for (int i = 0; i < kJoints && fits; ++i) {
       const auto& spec = model_.joints[static_cast<std::size_t>(i)];
+      const double from_current = current[i] - s.q[i];
+      // Within the limits and under half a turn from the current angle, the usual step: k is 0, of
+      // the sign round() would give it, so the sum is bit for bit the general case's (no divisions).
+      if (spec.lower <= s.q[i] && s.q[i] <= spec.upper && std::abs(from_current) < 3.0) {
+        moved[i] = s.q[i] + 2.0 * kPi * std::copysign(0.0, from_current);
+        continue;
+      }
       // The turn k (theta + 2 pi k) nearest the current angle, within the limits.
       const double k_min = std::ceil((spec.lower - s.q[i]) / (2.0 * kPi));
       const double k_max = std::floor((spec.upper - s.q[i]) / (2.0 * kPi));
@@ -199,14 +211,15 @@ std::optional<IkSolution> Kinematics::nearest(const Pose& target, const Joints& 
         fits = false;
         break;
       }
-      const double k = std::clamp(std::round((current[i] - s.q[i]) / (2.0 * kPi)), k_min, k_max);
-      moved.q[i] = s.q[i] + 2.0 * kPi * k;
+      const double k = std::clamp(std::round(from_current / (2.0 * kPi)), k_min, k_max);
+      moved[i] = s.q[i] + 2.0 * kPi * k;
     }
     if (!fits) continue;
-    moved.joint_outside_limits.reset();
-    const double distance = (moved.q - current).squaredNorm();
+    const double distance = (moved - current).squaredNorm();
     if (!best || distance < best_distance) {
-      best = moved;
+      best = s;
+      best->q = moved;
+      best->joint_outside_limits.reset();
       best_distance = distance;
     }
   }

@@ -121,6 +121,7 @@ Kinematics::Kinematics(const RobotModel& model) : model_(model), chain_(model) {
   upper_arm_ = across(point_[2] - shoulder_, axis_[1]).norm();
   forearm_ = across(wrist_home_ - point_[2], axis_[2]).norm();
   if (upper_arm_ < kAxisTolerance || forearm_ < kAxisTolerance) reject("the upper arm or forearm has no length");
+  prepare_inverse();
 }
 
 Pose Kinematics::forward(const Joints& q) const { return chain_.tool_pose(q); }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+#include <optional>
 #include <set>
 
 #include "support.hpp"
@@ -159,6 +161,43 @@ TEST(InverseKinematics, NearestIsTheCurrentPostureAndTurnsJointsByWholeRevolutio
   ASSERT_TRUE(l);
   EXPECT_FALSE(l->configuration.right);
   EXPECT_LT((kin.forward(l->q).position - kin.forward(qn).position).norm(), 1e-9);
+}
+
+// From any current joints (a small step away, or turns away), each angle is the principal one
+// moved by the whole turns that bring it nearest the current angle within the limits.
+TEST(InverseKinematics, NearestTurnsEachAngleByTheWholeRevolutionsClosestToTheCurrentOne) {
+  const RobotModel model = support::puma560();
+  const Kinematics kin(model);
+  std::mt19937 rng(11);
+  for (int n = 0; n < 300; ++n) {
+    const Joints q = support::random_joints(rng, model);
+    if (kin.singularity(q).any()) continue;
+    const Configuration posture = kin.configuration(q);
+    ConfigurationFilter only;
+    only.right = posture.right;
+    only.up = posture.up;
+    only.flip = posture.flip;
+    const Pose target = kin.forward(q);
+    const Joints current = q + support::random_vector(rng, n % 2 == 0 ? 0.5 : 8.0);
+    const auto s = kin.nearest(target, current, only);
+    ASSERT_TRUE(s);
+    const IkSolution* principal = nullptr;
+    const IkSolutions all = kin.inverse(target);
+    for (const IkSolution& c : all)
+      if (c.configuration == posture) principal = &c;
+    ASSERT_NE(principal, nullptr);
+    for (int i = 0; i < kJoints; ++i) {
+      const auto& spec = model.joints[static_cast<std::size_t>(i)];
+      std::optional<double> best;
+      for (int k = -3; k <= 3; ++k) {
+        const double a = principal->q[i] + 2.0 * std::numbers::pi * k;
+        if (a < spec.lower || a > spec.upper) continue;
+        if (!best || std::abs(a - current[i]) < std::abs(*best - current[i])) best = a;
+      }
+      ASSERT_TRUE(best);
+      EXPECT_NEAR(s->q[i], *best, 1e-12) << "joint " << i + 1 << " from " << current[i];
+    }
+  }
 }
 
 TEST(ConfigurationFilter, ParsesCorkesLetters) {

@@ -96,6 +96,7 @@ class Kinematics {
   IkSolutions solve(const Pose& target, const ConfigurationFilter& filter, const SingularityThresholds& thresholds,
                     std::array<bool, 8>* filled) const;
   static Singularity classify(double wrist, double elbow, double shoulder, const SingularityThresholds& t);
+  void prepare_inverse();  // the inverse kinematics' terms that depend on the model alone
 
   RobotModel model_;
   Chain chain_;
@@ -108,6 +109,11 @@ class Kinematics {
   Vec3 wrist_in_tool_;                 // wrist centre in the tool frame
   double upper_arm_ = 0.0;             // axis 3 from the shoulder, across the arm plane
   double forearm_ = 0.0;               // wrist centre from axis 3, across the arm plane
+  // Computed once for every solve (prepare_inverse):
+  Vec3 wrist_from_axis3_;     // wrist centre at q = 0 from the point on axis 3
+  double wrist_axial_ = 0.0;  // wrist centre from the shoulder along axis 3
+  double folded_ = 0.0;       // joint 3 angle folding the forearm onto the upper arm; theta3 = folded -+ elbow angle
+  Vec3 normal12_, normal45_;  // axis 1 x axis 2, axis 4 x axis 5
 };
 
 }  // namespace workcell::robot
