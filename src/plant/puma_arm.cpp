@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
@@ -26,6 +28,12 @@ Mat3 pointing_down() { return (Mat3() << 1, 0, 0, 0, -1, 0, 0, 0, -1).finished()
 double yaw_from(const Mat3& start, const Mat3& now) {
   const Mat3 r = now * start.transpose();
   return std::atan2(r(1, 0), r(0, 0));
+}
+
+// Bit for bit: a -0 is not a 0 here, as an angle solved from it may differ.
+template <class Vector>
+bool same_bits(const Vector& a, const Vector& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
 
 std::string mm(const Vec3& p) {
@@ -83,6 +91,7 @@ std::optional<std::string> PumaArm::reset(const Vec3& tool_position) {
   if (solution->singularity.any())
     return fmt::format("start position {}: {}", mm(tool_position), solution->singularity.describe());
   q_ = target_ = solution->q;
+  last_solved_.reset();
   reset_orientation_ = arm_.forward(q_).rotation;
   tau_.setZero();
   counter_start_ = controller_.model().dh_angles(q_);
@@ -117,6 +126,10 @@ std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {
                      pose.rotation, dt));
     return std::nullopt;
   }
+  if (last_solved_ && same_bits(last_solved_->setpoint.position, setpoint) &&
+      std::bit_cast<std::uint64_t>(last_solved_->setpoint.rotation) == std::bit_cast<std::uint64_t>(pose.rotation) &&
+      same_bits(last_solved_->from, target_))
+    return last_solved_->q;
   // The posture chosen at reset is kept: changing it would swing the arm through a singularity.
   const Pose target{orientation(pose.rotation), setpoint};
   const auto solution = controller_.nearest(target, target_, posture(), options_.singularity);
@@ -142,6 +155,7 @@ std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {
     stop(fmt::format("setpoint {}: {}", mm(setpoint), solution->singularity.describe()));
     return std::nullopt;
   }
+  last_solved_ = {pose, target_, solution->q};
   return solution->q;
 }
 

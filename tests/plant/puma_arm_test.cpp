@@ -89,6 +89,25 @@ TEST(KinematicArm, FollowsEverySetpointExactlyWithTheToolPointingDown) {
   EXPECT_NEAR(arm.tool_position().x(), kStart.x() + 0.25, 1e-3);
 }
 
+// At rest the setpoint repeats bit for bit and is not solved again: the joints are still exactly
+// those the inverse kinematics gives from the previous ones.
+TEST(KinematicArm, ARepeatedSetpointGivesTheJointsASolveGives) {
+  const RobotModel model = support::puma560();
+  KinematicArm arm(model, model);
+  ASSERT_FALSE(arm.reset(kStart));
+  const Vec3 sp = kStart + Vec3(0.03, 0.02, -0.01);
+  const Mat3 pointing_down = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  const Pose target{pointing_down, sp};
+  for (int k = 0; k < 3; ++k) {
+    const Joints before = arm.joints();
+    arm.step({sp}, 1e-3);
+    const auto solved = arm.controller_kinematics().nearest(target, before, ConfigurationFilter::parse("ruf"));
+    ASSERT_TRUE(solved);
+    EXPECT_EQ(arm.joints(), solved->q);
+  }
+  EXPECT_LT((arm.tool_position() - sp).norm(), 1e-12);
+}
+
 TEST(KinematicArm, TurnsItsToolAboutTheBaseZAsCommanded) {
   // Along x and turning to 30° at 60°/s: the forward kinematics of the joints give the setpoint's
   // rotation, the tool still pointing down, and the turn is about the tool point.

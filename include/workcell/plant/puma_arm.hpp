@@ -87,6 +87,14 @@ class PumaArm : public Arm {
   std::optional<std::string> fault_;
   std::optional<JointCounters> counters_;
   Joints counter_start_ = Joints::Zero();
+  // The last setpoint solved, the joints it was solved from and its solution: at rest the
+  // setpoint repeats bit for bit, and the same question needs no second inverse kinematics.
+  struct Solved {
+    ToolPose setpoint;
+    Joints from;
+    Joints q;
+  };
+  std::optional<Solved> last_solved_;
 };
 
 // Joints follow the inverse kinematics of each setpoint exactly. Its torques are those of the
