@@ -6,33 +6,9 @@ namespace workcell::robot {
 
 namespace {
 
-// Position in the four-state cycle in which `lead` changes first: (lead, lag) = 00, 10, 11, 01.
-int phase_of(QuadratureState s, Channel lead) {
-  const bool lead_on = lead == Channel::a ? s.a : s.b;
-  const bool lag_on = lead == Channel::a ? s.b : s.a;
-  if (lead_on) return lag_on ? 2 : 1;
-  return lag_on ? 3 : 0;
-}
-
 std::int64_t count_of(double angle, const Encoder& e) { return std::llround(angle / e.resolution); }
 
 }  // namespace
-
-QuadratureState quadrature_state(std::int64_t edges, Channel lead) {
-  const auto phase = ((edges % 4) + 4) % 4;
-  const bool lead_on = phase == 1 || phase == 2;
-  const bool lag_on = phase == 2 || phase == 3;
-  return lead == Channel::a ? QuadratureState{lead_on, lag_on} : QuadratureState{lag_on, lead_on};
-}
-
-int decode_direction(QuadratureState prev, QuadratureState next, Channel lead, bool& missed) {
-  switch ((phase_of(next, lead) - phase_of(prev, lead) + 4) % 4) {
-    case 1: return 1;
-    case 3: return -1;
-    case 2: missed = true; return 0;
-    default: return 0;
-  }
-}
 
 JointCounters::JointCounters(const std::array<Encoder, kJoints>& encoders) : encoders_(encoders) {}
 

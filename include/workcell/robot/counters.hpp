@@ -17,13 +17,37 @@ struct QuadratureState {
 };
 
 // The A/B state after `edges` edges of a pulse train in which `lead` leads (x4 decoding: one count
-// per edge). Moving backwards through the sequence makes the other channel lead.
-QuadratureState quadrature_state(std::int64_t edges, Channel lead);
+// per edge). Moving backwards through the sequence makes the other channel lead. Inline, as the
+// decoding below: JointCounters::follow() passes every edge of every fine step through them.
+inline QuadratureState quadrature_state(std::int64_t edges, Channel lead) {
+  const auto phase = ((edges % 4) + 4) % 4;
+  const bool lead_on = phase == 1 || phase == 2;
+  const bool lag_on = phase == 2 || phase == 3;
+  return lead == Channel::a ? QuadratureState{lead_on, lag_on} : QuadratureState{lag_on, lead_on};
+}
+
+namespace detail {
+// Position in the four-state cycle in which `lead` changes first: (lead, lag) = 00, 10, 11, 01.
+inline int phase_of(QuadratureState s, Channel lead) {
+  const bool lead_on = lead == Channel::a ? s.a : s.b;
+  const bool lag_on = lead == Channel::a ? s.b : s.a;
+  if (lead_on) return lag_on ? 2 : 1;
+  return lag_on ? 3 : 0;
+}
+
+}  // namespace detail
 
 // +1 when the transition prev -> next is one step with `lead` leading, -1 with it lagging, 0 when
 // nothing changed. A jump of two steps (both channels changed at once) cannot be decoded: returns 0
 // and sets `missed`.
-int decode_direction(QuadratureState prev, QuadratureState next, Channel lead, bool& missed);
+inline int decode_direction(QuadratureState prev, QuadratureState next, Channel lead, bool& missed) {
+  switch ((detail::phase_of(next, lead) - detail::phase_of(prev, lead) + 4) % 4) {
+    case 1: return 1;
+    case 3: return -1;
+    case 2: missed = true; return 0;
+    default: return 0;
+  }
+}
 
 using CounterRegisters = std::array<std::uint16_t, kJoints>;
 
