@@ -55,6 +55,14 @@ void check_same_arm(const Kinematics& arm, const Kinematics& controller) {
   }
 }
 
+ConfigurationFilter only(const Configuration& c) {
+  ConfigurationFilter f;
+  f.right = c.right;
+  f.up = c.up;
+  f.flip = c.flip;
+  return f;
+}
+
 DynamicsOptions plant_options(const ServoOptions& servo, bool with_payload) {
   DynamicsOptions o;
   o.coulomb_smoothing = servo.coulomb_smoothing;
@@ -72,7 +80,8 @@ PumaArm::PumaArm(RobotModel arm, RobotModel controller, ArmOptions options, std:
       options_(options),
       name_(fmt::format("{} ({})", arm.name, kind)),
       has_torques_(has_torques),
-      tool_rotation_(pointing_down()) {
+      tool_rotation_(pointing_down()),
+      posture_(only(options.configuration)) {
   check_same_arm(arm_, controller_);
   if (controller.encoders) counters_.emplace(*controller.encoders);
 }
@@ -108,14 +117,6 @@ Mat3 PumaArm::orientation(double rotation) const {
   // Unturned, exactly the reset's orientation: a run that never turns the tool is bit for bit the same.
   if (rotation == 0.0) return tool_rotation_;
   return Eigen::AngleAxisd(rotation, Vec3::UnitZ()).toRotationMatrix() * tool_rotation_;
-}
-
-ConfigurationFilter PumaArm::posture() const {
-  ConfigurationFilter f;
-  f.right = options_.configuration.right;
-  f.up = options_.configuration.up;
-  f.flip = options_.configuration.flip;
-  return f;
 }
 
 std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {

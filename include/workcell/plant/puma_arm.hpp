@@ -65,7 +65,7 @@ class PumaArm : public Arm {
   // nullopt when the arm must stop.
   std::optional<Joints> target_for(const ToolPose& setpoint, double dt);
   void stop(std::string reason) { fault_ = std::move(reason); }
-  ConfigurationFilter posture() const;
+  const ConfigurationFilter& posture() const { return posture_; }
   // Feeds the encoders the current joints.
   void update_counters();
   virtual void on_reset() = 0;
@@ -83,6 +83,7 @@ class PumaArm : public Arm {
 
   bool has_torques_;
   Mat3 tool_rotation_;                         // the controller's, at reset: pointing down
+  ConfigurationFilter posture_;                // options_.configuration, as every solve asks for it
   Mat3 reset_orientation_ = Mat3::Identity();  // the real arm's, at reset
   std::optional<std::string> fault_;
   std::optional<JointCounters> counters_;
