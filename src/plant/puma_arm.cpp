@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
@@ -28,6 +30,12 @@ double yaw_from(const Mat3& start, const Mat3& now) {
   return std::atan2(r(1, 0), r(0, 0));
 }
 
+// Bit for bit: a -0 is not a 0 here, as an angle solved from it may differ.
+template <class Vector>
+bool same_bits(const Vector& a, const Vector& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
 std::string mm(const Vec3& p) {
   return fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", units::to_mm(p.x()), units::to_mm(p.y()), units::to_mm(p.z()));
 }
@@ -47,6 +55,14 @@ void check_same_arm(const Kinematics& arm, const Kinematics& controller) {
   }
 }
 
+ConfigurationFilter only(const Configuration& c) {
+  ConfigurationFilter f;
+  f.right = c.right;
+  f.up = c.up;
+  f.flip = c.flip;
+  return f;
+}
+
 DynamicsOptions plant_options(const ServoOptions& servo, bool with_payload) {
   DynamicsOptions o;
   o.coulomb_smoothing = servo.coulomb_smoothing;
@@ -64,7 +80,8 @@ PumaArm::PumaArm(RobotModel arm, RobotModel controller, ArmOptions options, std:
       options_(options),
       name_(fmt::format("{} ({})", arm.name, kind)),
       has_torques_(has_torques),
-      tool_rotation_(pointing_down()) {
+      tool_rotation_(pointing_down()),
+      posture_(only(options.configuration)) {
   check_same_arm(arm_, controller_);
   if (controller.encoders) counters_.emplace(*controller.encoders);
 }
@@ -83,6 +100,7 @@ std::optional<std::string> PumaArm::reset(const Vec3& tool_position) {
   if (solution->singularity.any())
     return fmt::format("start position {}: {}", mm(tool_position), solution->singularity.describe());
   q_ = target_ = solution->q;
+  last_solved_.reset();
   reset_orientation_ = arm_.forward(q_).rotation;
   tau_.setZero();
   counter_start_ = controller_.model().dh_angles(q_);
@@ -101,14 +119,6 @@ Mat3 PumaArm::orientation(double rotation) const {
   return Eigen::AngleAxisd(rotation, Vec3::UnitZ()).toRotationMatrix() * tool_rotation_;
 }
 
-ConfigurationFilter PumaArm::posture() const {
-  ConfigurationFilter f;
-  f.right = options_.configuration.right;
-  f.up = options_.configuration.up;
-  f.flip = options_.configuration.flip;
-  return f;
-}
-
 std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {
   if (fault_) return std::nullopt;
   const Vec3& setpoint = pose.position;
@@ -117,6 +127,10 @@ std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {
                      pose.rotation, dt));
     return std::nullopt;
   }
+  if (last_solved_ && same_bits(last_solved_->setpoint.position, setpoint) &&
+      std::bit_cast<std::uint64_t>(last_solved_->setpoint.rotation) == std::bit_cast<std::uint64_t>(pose.rotation) &&
+      same_bits(last_solved_->from, target_))
+    return last_solved_->q;
   // The posture chosen at reset is kept: changing it would swing the arm through a singularity.
   const Pose target{orientation(pose.rotation), setpoint};
   const auto solution = controller_.nearest(target, target_, posture(), options_.singularity);
@@ -142,6 +156,7 @@ std::optional<Joints> PumaArm::target_for(const ToolPose& pose, double dt) {
     stop(fmt::format("setpoint {}: {}", mm(setpoint), solution->singularity.describe()));
     return std::nullopt;
   }
+  last_solved_ = {pose, target_, solution->q};
   return solution->q;
 }
 
