@@ -38,7 +38,9 @@ def show_ns(value):
         return f"{value:.3g} ns"
     if value < 1e6:
         return f"{value / 1e3:.3g} µs"
-    return f"{value / 1e6:.3g} ms"
+    if value < 1e9:
+        return f"{value / 1e6:.3g} ms"
+    return f"{value / 1e9:.3g} s"
 
 
 class Table:
@@ -69,9 +71,11 @@ class Table:
         here = f"{show_ns(min(values))} – {show_ns(max(values))}" if values else "not run"
         self.rows.append((what, here, "", thesis))
 
-    def counters(self, what, name, keys, unit, thesis=""):
+    def counters(self, what, name, keys, unit, thesis="", digits=".0f"):
+        """keys: counter names, shown without a _us suffix, or (label, counter name) pairs."""
         run = self.get(name)
-        here = ", ".join(f"{k.removesuffix('_us')} {run[k]:.0f} {unit}" for k in keys if k in run) if run else "not run"
+        pairs = [k if isinstance(k, tuple) else (k.removesuffix("_us"), k) for k in keys]
+        here = ", ".join(f"{label} {run[k]:{digits}} {unit}" for label, k in pairs if k in run) if run else "not run"
         self.rows.append((what, here, "", thesis))
 
     def simulation(self, what, name, thesis=""):
@@ -132,8 +136,8 @@ def full(runs):
     t.time("DDS write then read in one process", "WriteThenReadNextInProcess")
     line = "BM_LineOneRobot/10000/iterations:1/real_time"
     t.simulation("line of 10,000 parts (160,000 s), one PUMA kinematic arm, wall time", line)
-    t.counters("the same, largest resident size at part 1,000 and at the end", line,
-               ["peak_rss_mb_at_1000", "peak_rss_mb_at_end"], "MB")
+    t.counters("the same, largest resident size so far", line,
+               [("at part 1,000", "peak_rss_mb_at_1000"), ("at part 10,000", "peak_rss_mb_at_end")], "MB", digits=".3g")
     return t
 
 
