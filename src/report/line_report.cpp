@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "workcell/report/html.hpp"
@@ -12,11 +13,20 @@ namespace {
 
 constexpr double kGap = std::numeric_limits<double>::quiet_NaN();  // a break in a series
 
+std::string percent(const nlohmann::ordered_json& fraction) {
+  return fmt::format("{:.1f}", 100.0 * fraction.get<double>());
+}
+
 // A span [from, to] at height y, then a break, so that one series draws many spans.
 void add_span(Series& s, double from, double to, double y) {
   if (!(to > from)) return;
   s.x.insert(s.x.end(), {from, to, kGap});
   s.y.insert(s.y.end(), {y, y, kGap});
+}
+
+// The charts' time axis ends with the line, or when the last charted part left the queue.
+double chart_end(const line::LineResult& result, std::span<const line::PartRecord> parts) {
+  return parts.empty() ? result.duration : std::max(parts.back().left_queue, result.duration);
 }
 
 }  // namespace
@@ -29,7 +39,7 @@ Figure line_gantt_figure(const line::LineResult& result, std::span<const line::P
   Series busy{"moving to the part", {}, {}, "lines"}, synchronised{"synchronised", {}, {}, "lines"},
       returning{"returning", {}, {}, "lines"}, idle{"idle", {}, {}, "lines"};
   std::vector<double> rest_since(robots.size(), 0.0);
-  const double end = parts.empty() ? 0.0 : std::max(parts.back().left_queue, result.duration);
+  const double end = chart_end(result, parts);
   for (const auto& p : parts) {
     if (!p.robot || !p.first_move || !p.sync_start || !p.sync_end || !p.back_at_rest) continue;
     const auto k = static_cast<std::size_t>(*p.robot);
@@ -59,9 +69,15 @@ Figure line_belt_figure(const line::LineResult& result, std::span<const line::Pa
     s.y.insert(s.y.end(), {p.capture_position * 1e3, (p.capture_position + v * (to - from)) * 1e3, kGap});
   }
   f.series = {served, missed, rejected};
+  // Each robot's window, its start and its end across the chart, in a colour of its own.
+  const double end = chart_end(result, parts);
   for (const auto& r : result.scenario.robots) {
-    f.markers.push_back({r.window_start() * 1e3, r.name + " window start", Marker::Kind::limit});
-    f.markers.push_back({r.window_end() * 1e3, r.name + " window end", Marker::Kind::limit});
+    Series window{r.name + " window", {}, {}, "lines"};
+    for (const double edge : {r.window_start(), r.window_end()}) {
+      window.x.insert(window.x.end(), {0.0, end, kGap});
+      window.y.insert(window.y.end(), {edge * 1e3, edge * 1e3, kGap});
+    }
+    f.series.push_back(window);
   }
   return f;
 }
@@ -79,17 +95,16 @@ std::string line_report_html(const line::LineResult& result, std::span<const lin
                     {"missed", l["parts_missed"].dump()},
                     {"rejected", l["parts_rejected"].dump()},
                     {"parts per minute", fmt::format("{:.3f}", l["parts_per_minute"].get<double>())},
-                    {"utilisation", fmt::format("{:.3f}", l["utilisation"].get<double>())},
+                    {"utilisation (%)", percent(l["utilisation"])},
                     {"duration (s)", fmt::format("{:.3f}", l["duration_s"].get<double>())}});
   std::vector<std::vector<std::string>> robots;
   for (const auto& r : summary["robots"])
-    robots.push_back({r["name"].get<std::string>(), r["parts_served"].dump(),
-                      fmt::format("{:.3f}", r["busy_fraction"].get<double>()),
-                      fmt::format("{:.3f}", r["synchronised_fraction"].get<double>()),
-                      fmt::format("{:.3f}", r["returning_fraction"].get<double>()),
-                      fmt::format("{:.3f}", r["idle_fraction"].get<double>())});
+    robots.push_back({r["name"].get<std::string>(), r["parts_served"].dump(), percent(r["busy_fraction"]),
+                      percent(r["synchronised_fraction"]), percent(r["returning_fraction"]),
+                      percent(r["idle_fraction"])});
   page.heading("Robots");
-  page.table({"robot", "served", "busy", "synchronised", "returning", "idle"}, robots);
+  page.table({"robot", "served", "busy (% of the line's time)", "synchronised (%)", "returning (%)", "idle (%)"},
+             robots);
   if (charted.size() < static_cast<std::size_t>(l["parts_arrived"].get<int>()))
     page.paragraph(fmt::format("The charts show the first {} parts.", charted.size()));
   page.figure(line_gantt_figure(result, charted));

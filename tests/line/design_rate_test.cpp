@@ -55,7 +55,8 @@ TEST_P(DesignRate, TheLineStartsMissingPartsWithin2PercentOfDesignsSpacing) {
   EXPECT_GT(missed_at(0.98 * spacing_mm), 0);
 }
 
-// The thesis cell at 100 and 150 mm/s, with the belt as fast as the robot (200 mm/s), and with the camera locating the part.
+// The thesis cell at 100 and 150 mm/s, with the belt as fast as the robot (200 mm/s), and with
+// the camera locating the part.
 INSTANTIATE_TEST_SUITE_P(Cells, DesignRate,
                          ::testing::Combine(::testing::Values("thesis-cell-100", "thesis-cell-150", "equal-speeds",
                                                               "thesis-cell-camera"),

@@ -55,8 +55,15 @@ TEST_F(LineReport, TheGanttRowsAddUpToEachRobotsFigures) {
 TEST_F(LineReport, EachPartsBeltLineEndsWhereItLeftTheQueue) {
   const auto& r = *result_;
   const auto f = line_belt_figure(r, r.parts);
-  ASSERT_EQ(f.series.size(), 3u);
-  EXPECT_EQ(f.markers.size(), 2 * r.scenario.robots.size());
+  // Served, missed, rejected, then each robot's window: its start and end in mm, across the chart.
+  ASSERT_EQ(f.series.size(), 3 + r.scenario.robots.size());
+  for (std::size_t k = 0; k < r.scenario.robots.size(); ++k) {
+    const auto& window = f.series[3 + k];
+    ASSERT_EQ(window.y.size(), 6u);
+    EXPECT_DOUBLE_EQ(window.y[0] * 1e-3, r.scenario.robots[k].window_start());
+    EXPECT_DOUBLE_EQ(window.y[3] * 1e-3, r.scenario.robots[k].window_end());
+    EXPECT_GE(window.x[4], r.parts.back().left_queue);
+  }
   std::size_t at[3] = {0, 0, 0};
   for (const auto& p : r.parts) {
     const auto o = static_cast<std::size_t>(p.outcome);
