@@ -75,7 +75,8 @@ class Table:
         """keys: counter names, shown without a _us suffix, or (label, counter name) pairs."""
         run = self.get(name)
         pairs = [k if isinstance(k, tuple) else (k.removesuffix("_us"), k) for k in keys]
-        here = ", ".join(f"{label} {run[k]:{digits}} {unit}" for label, k in pairs if k in run) if run else "not run"
+        suffix = f" {unit}" if unit else ""
+        here = ", ".join(f"{label} {run[k]:{digits}}{suffix}" for label, k in pairs if k in run) if run else "not run"
         self.rows.append((what, here, "", thesis))
 
     def simulation(self, what, name, thesis=""):
@@ -134,10 +135,13 @@ def full(runs):
     t.counters("DDS between processes, best effort, one way", "OneWayLatencyBetweenProcesses/status_best_effort"
                "/iterations:1/real_time", ["p50_us", "p99_us"], "µs")
     t.time("DDS write then read in one process", "WriteThenReadNextInProcess")
-    line = "BM_LineOneRobot/10000/iterations:1/real_time"
+    line = "BM_LineOneRobot/10000/iterations:2/real_time"
     t.simulation("line of 10,000 parts (160,000 s), one PUMA kinematic arm, wall time", line)
     t.counters("the same, largest resident size so far", line,
                [("at part 1,000", "peak_rss_mb_at_1000"), ("at part 10,000", "peak_rss_mb_at_end")], "MB", digits=".3g")
+    t.counters("the same, every part accounted for; both runs' parts.csv rows identical (1: yes)", line,
+               [("arrived", "parts_arrived"), ("served", "parts_served"), ("missed", "parts_missed"),
+                ("rejected", "parts_rejected"), ("same records", "same_records")], "", digits=".0f")
     return t
 
 
