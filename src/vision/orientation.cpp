@@ -190,12 +190,13 @@ class Fitter {
         to_cell_(model.per_cell() / magnification),
         options_(options),
         clip2_(options.clip * options.clip) {
-    const double variance_row = mm_per_px.x() * mm_per_px.x() / 12;
-    const double variance_column = mm_per_px.y() * mm_per_px.y() / 12;
+    // Indexed by along_row, not chosen by a branch: rows and columns come mixed in no pattern.
+    const double variance[2] = {mm_per_px.y() * mm_per_px.y() / 12, mm_per_px.x() * mm_per_px.x() / 12};
     samples_.reserve(samples.size());
-    for (const FitSample& f : samples)
-      samples_.push_back(f.along_row ? Sample{f.p_mm.x(), f.p_mm.y(), 1, 0, variance_row}
-                                     : Sample{f.p_mm.x(), f.p_mm.y(), 0, 1, variance_column});
+    for (const FitSample& f : samples) {
+      const double row = f.along_row;
+      samples_.push_back({f.p_mm.x(), f.p_mm.y(), row, 1 - row, variance[f.along_row]});
+    }
   }
 
   // A pose with its rotation, and the map from the image to the model's grid, worked out once for
