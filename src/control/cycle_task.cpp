@@ -54,13 +54,16 @@ double CycleTask::turn(const std::optional<TargetOffset>& offset) const {
   return std::clamp(goal - streamer_.desired_rotation(), -step, step);
 }
 
-void CycleTask::finish_with(CyclePhase phase, double now) {
-  phase_ = phase;
-  if (phase == CyclePhase::ret) {
-    events_.return_time = now;
-    events_.return_command = streamer_.desired();
-    return_move_.start(Vec3(status_.latest() ? status_.latest()->value.belt_speed : 0.0, 0.0, 0.0));
-  }
+void CycleTask::begin_return(double now, const Vec3& velocity) {
+  phase_ = CyclePhase::ret;
+  events_.return_time = now;
+  events_.return_command = streamer_.desired();
+  return_move_.start(velocity);
+}
+
+void CycleTask::abort(const Reason& why, double now) {
+  events_.abort_reason = why;
+  begin_return(now, last_increment_ / timing_.sample_period);
 }
 
 Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
@@ -72,11 +75,10 @@ Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
     if (!events_.track_start_time) {
       events_.refusal = why;
       phase_ = CyclePhase::refused;
-    } else {
-      events_.abort_reason = why;
-      finish_with(CyclePhase::ret, now);
+      return Vec3::Zero();
     }
-    return Vec3::Zero();
+    abort(why, now);
+    return return_move_.step(streamer_.desired(), rest_position());
   }
   if (!events_.track_start_time && now < config_.hold_until) {
     model_->reset();
@@ -120,7 +122,8 @@ Vec3 CycleTask::track(double now, const Vec3& part, double belt_speed) {
   // Synchronisation ends where the command would leave the envelope downstream.
   if (phase_ == CyclePhase::synchronise &&
       streamer_.desired().x() + step.increment.x() > config_.envelope.downstream_limit) {
-    finish_with(CyclePhase::ret, now);
+    // Moving with the belt: the hand-over to the return is at its speed.
+    begin_return(now, Vec3(status_.latest() ? status_.latest()->value.belt_speed : 0.0, 0.0, 0.0));
     return return_move_.step(streamer_.desired(), rest_position());
   }
   return step.increment;
@@ -184,8 +187,7 @@ void CycleTask::step(const Release& release) {
     Reason why{Reason::Code::belt_reversed};
     why.values = {belt_speed, now};
     if (events_.track_start_time) {
-      events_.abort_reason = why;
-      finish_with(CyclePhase::ret, now);
+      abort(why, now);
     } else {
       events_.refusal = why;
       phase_ = CyclePhase::refused;
@@ -214,6 +216,7 @@ void CycleTask::step(const Release& release) {
   }
 
   const auto result = streamer_.send(increment, turn(offset));
+  last_increment_ = increment;
   if (result.problem && !events_.fault) events_.fault = *result.problem;
   if (robot_.faulted() && !events_.fault) events_.fault = Reason{Reason::Code::robot_fault};
   events_.clipped_samples = streamer_.clipped_samples();

@@ -121,7 +121,8 @@ JerkProfile plan_to_rest(const AxisState& start, const AxisLimits& l) {
 void JerkLimitedModel::reset() {
   synchronising_ = false;
   arriving_ = {};
-  plan_checked_ = false;
+  checked_speed_.reset();
+  plans_checked_ = 0;
   velocity_ = Vec3::Zero();
   acceleration_ = Vec3::Zero();
 }
@@ -155,8 +156,11 @@ PathStep JerkLimitedModel::step(const PathInput& in) {
     plan[i] = plan_to_rest(rel[i], {-vr - u, vr - u, a_leave, j_leave, config_.acceleration, config_.jerk});
     out.predicted_intercept_time = std::max(out.predicted_intercept_time, plan[i].duration());
   }
-  if (config_.joint_limits && !plan_checked_) {
-    plan_checked_ = true;
+  // On a belt at constant speed each plan is what is left of the last one (Bellman), which was
+  // checked; a new target speed makes a new plan.
+  if (config_.joint_limits && (!checked_speed_ || std::abs(target_velocity.x() - *checked_speed_) > kLandVelocity)) {
+    checked_speed_ = target_velocity.x();
+    ++plans_checked_;
     if (const auto refusal = check_joints(rel, plan, target, target_velocity, out.predicted_intercept_time)) {
       out.refusal = refusal;
       return out;

@@ -29,12 +29,16 @@ constexpr double kCountTime = 0.0008;
 
 // A cycle task on fakes, released once per τs.
 struct Rig {
-  explicit Rig(const control::CycleConfig& c = config()) : cycle_config(c) {
-    const auto* type = planning::find_path_model("minimum-time");
-    EXPECT_NE(type, nullptr);
-    planning::PathSettings settings;
-    settings.robot_speed = 0.2;
-    task = std::make_unique<control::CycleTask>(cycle_config, type->make(settings, timing), timing, port, belt, vision);
+  explicit Rig(const control::CycleConfig& c = config(), std::unique_ptr<planning::PathModel> model = nullptr)
+      : cycle_config(c) {
+    if (!model) {
+      const auto* type = planning::find_path_model("minimum-time");
+      EXPECT_NE(type, nullptr);
+      planning::PathSettings settings;
+      settings.robot_speed = 0.2;
+      model = type->make(settings, timing);
+    }
+    task = std::make_unique<control::CycleTask>(cycle_config, std::move(model), timing, port, belt, vision);
   }
   static control::CycleConfig config() {
     control::CycleConfig c;
@@ -331,6 +335,54 @@ TEST(CycleTask, ABeltRunningBackwardsWhileFollowingThePartAbortsTheCycle) {
   EXPECT_EQ(rig.task->phase(), CyclePhase::ret);
   while (rig.task->phase() == CyclePhase::ret && rig.k < 2000) rig.step(0.0, back -= 2 * kCountsPerSample);
   EXPECT_EQ(rig.task->phase(), CyclePhase::aborted);
+  EXPECT_NEAR((rig.status().command - rig.cycle_config.home).norm(), 0.0, 1e-12);  // back home
+}
+
+// Moves the command upstream at 0.2 m/s and refuses its plan at the sixth sample, as the
+// jerk-limited model does when a re-plan for a new belt speed would take a joint past its limit.
+class RefusingMidway final : public planning::PathModel {
+ public:
+  std::string_view name() const override { return "refusing-midway"; }
+  void reset() override { k_ = 0; }
+  planning::PathStep step(const planning::PathInput&) override {
+    planning::PathStep out;
+    out.predicted_intercept_time = 1.0;
+    if (++k_ > 5)
+      out.refusal = planning::Refusal{planning::Refusal::Code::joint_limit, {3.0, 0.0, 0.45, 0.4, 0.3}};
+    else
+      out.increment = Vec3(-0.2 * kTauS, 0, 0);
+    return out;
+  }
+  std::vector<std::pair<std::string, double>> parameters() const override { return {}; }
+
+ private:
+  int k_ = 0;
+};
+
+TEST(CycleTask, APlanRefusedAfterTheRobotMovedAbortsIntoAReturnWithoutAJump) {
+  Rig rig(Rig::config(), std::make_unique<RefusingMidway>());
+  rig.step();
+  rig.publish(VisionReport::Stage::analysed, rig.observe(Vec3(-0.60, 0.50, -0.20)));
+  std::vector<Vec3> command{rig.status().command};
+  std::size_t aborted_at = 0;  // the sample whose plan was refused
+  while (rig.task->phase() != CyclePhase::aborted && rig.k < 2000) {
+    rig.step();
+    command.push_back(rig.status().command);
+    if (rig.task->phase() == CyclePhase::ret && aborted_at == 0) aborted_at = command.size() - 1;
+  }
+  ASSERT_EQ(rig.task->phase(), CyclePhase::aborted);
+  const auto& ev = rig.task->events();
+  EXPECT_FALSE(ev.refusal);
+  ASSERT_TRUE(ev.abort_reason);
+  EXPECT_EQ(ev.abort_reason->code, Reason::Code::path);
+  EXPECT_NE(control::describe(*ev.abort_reason).find("joint 3"), std::string::npos)
+      << control::describe(*ev.abort_reason);
+  // From 0.2 m/s upstream to the way home, the command's velocity changes by no more than the
+  // return move's acceleration allows in a sample: the abort does not stop it dead.
+  ASSERT_GT(aborted_at, 5u);
+  const double most = rig.cycle_config.return_move.acceleration * kTauS * kTauS;
+  for (std::size_t k = aborted_at - 3; k < aborted_at + 10; ++k)
+    EXPECT_LE((command[k] - 2 * command[k - 1] + command[k - 2]).norm(), most * (1 + 1e-9)) << k;
   EXPECT_NEAR((rig.status().command - rig.cycle_config.home).norm(), 0.0, 1e-12);  // back home
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -72,10 +73,14 @@ struct Interception {
   std::vector<Vec3> command;  // p_r after each sample, from the start
   std::vector<double> remaining;
   int completed_at = -1;  // the sample that completed the interception
+  int refused_at = -1;    // the sample whose plan was refused
+  std::optional<Refusal> refusal;
+  int plans_checked = 0;  // against the joint limits
 };
 
-Interception intercept(double belt_speed, int speed_change_at = -1, double new_belt_speed = 0.0) {
-  JerkLimitedModel model({kV, kA, kJ, kTiming});
+Interception intercept(double belt_speed, int speed_change_at = -1, double new_belt_speed = 0.0,
+                       const JerkLimitedConfig& config = {kV, kA, kJ, kTiming}) {
+  JerkLimitedModel model(config);
   model.reset();
   PathInput in;
   in.command = Vec3(0.21, 0.42, -0.05);
@@ -87,7 +92,12 @@ Interception intercept(double belt_speed, int speed_change_at = -1, double new_b
     if (k == speed_change_at) in.belt_speed = new_belt_speed;
     in.k = k;
     const PathStep st = model.step(in);
-    EXPECT_FALSE(st.refusal);
+    run.plans_checked = model.plans_checked();
+    if (st.refusal) {
+      run.refused_at = k;
+      run.refusal = st.refusal;
+      break;
+    }
     in.command += st.increment;
     in.part.x() += in.belt_speed * kTiming.sample_period;
     run.command.push_back(in.command);
@@ -224,12 +234,16 @@ workcell::robot::RobotModel puma() {
   return model;
 }
 
+JerkLimitedConfig checked(const workcell::robot::RobotModel& model) {
+  JerkLimitedConfig config{kV, kA, kJ, kTiming};
+  config.joint_limits = std::make_shared<JointLimitCheck>(model, workcell::robot::Configuration{true, true, true});
+  return config;
+}
+
 // The first step of the thesis interception (home to a part at 100 mm/s) with the model's joint
 // limits checked.
 PathStep first_step(const workcell::robot::RobotModel& model) {
-  JerkLimitedConfig config{kV, kA, kJ, kTiming};
-  config.joint_limits = std::make_shared<JointLimitCheck>(model, workcell::robot::Configuration{true, true, true});
-  JerkLimitedModel jl(config);
+  JerkLimitedModel jl(checked(model));
   jl.reset();
   PathInput in;
   in.command = Vec3(0.21, 0.42, -0.05);
@@ -272,6 +286,62 @@ TEST(JointLimitCheck, ATorqueLimitThePlanExceedsIsRefusedNamingTheJoint) {
   EXPECT_EQ(step.refusal->values[1], 1.0);
   EXPECT_NEAR(step.refusal->values[3], 20.0, 1e-9);
   EXPECT_NE(describe(*step.refusal).find("joint 2"), std::string::npos) << describe(*step.refusal);
+}
+
+// Joint 3 at no more than 23 deg/s: the thesis interception at 100 mm/s needs 21.0 deg/s, but its
+// re-plan when the belt slows to 50 mm/s half-way needs 25.2 (found by bisection on the limit).
+workcell::robot::RobotModel slow_elbow() {
+  auto model = puma();
+  (*model.max_velocity)[2] = 23 * workcell::units::deg;
+  return model;
+}
+
+TEST(JointLimitCheck, OnASteadyBeltOnlyTheFirstPlanIsChecked) {
+  // Each later plan is what is left of the first (Bellman), which passed.
+  const Interception run = intercept(0.1, -1, 0.0, checked(slow_elbow()));
+  EXPECT_LT(run.refused_at, 0) << describe(*run.refusal);
+  EXPECT_GT(run.completed_at, 10);
+  EXPECT_EQ(run.plans_checked, 1);
+}
+
+TEST(JointLimitCheck, APlanForANewBeltSpeedIsCheckedAndRefusedWhenItExceedsALimit) {
+  const Interception steady = intercept(0.1);
+  const int change = steady.completed_at / 2;
+  const Interception run = intercept(0.1, change, 0.05, checked(slow_elbow()));
+  ASSERT_TRUE(run.refusal);
+  EXPECT_EQ(run.refused_at, change);
+  EXPECT_EQ(run.plans_checked, 2);
+  EXPECT_EQ(run.refusal->code, Refusal::Code::joint_limit);
+  EXPECT_EQ(run.refusal->values[0], 3.0);
+  EXPECT_EQ(run.refusal->values[1], 0.0);
+  EXPECT_NE(describe(*run.refusal).find("velocity limit of 23.0 deg/s"), std::string::npos) << describe(*run.refusal);
+  // With the arm's own limits the same re-plan is checked and allowed.
+  const Interception allowed = intercept(0.1, change, 0.05, checked(puma()));
+  EXPECT_LT(allowed.refused_at, 0) << describe(*allowed.refusal);
+  EXPECT_GT(allowed.completed_at, change);
+  EXPECT_EQ(allowed.plans_checked, 2);
+}
+
+TEST(JointLimitCheck, ASpeedJitterWithinTheLandingToleranceMakesNoNewCheck) {
+  // The measured belt speed, ±1 mm/s from sample to sample (under the 5 mm/s landing tolerance).
+  JerkLimitedModel model(checked(puma()));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  PathInput in;
+  in.command = Vec3(0.21, 0.42, -0.05);
+  in.part = Vec3(-0.70, 0.50, -0.20);
+  bool completed = false;
+  for (int k = 0; k < 400 && !completed; ++k) {
+    in.k = k;
+    in.belt_speed = 0.1 + 1e-3 * jitter(rng);
+    const PathStep st = model.step(in);
+    ASSERT_FALSE(st.refusal) << describe(*st.refusal);
+    in.command += st.increment;
+    in.part.x() += 0.1 * kTiming.sample_period;
+    completed = st.interception_completed;
+  }
+  EXPECT_TRUE(completed);
+  EXPECT_EQ(model.plans_checked(), 1);
 }
 
 TEST(JointLimitCheck, JointVelocitiesMatchTheJacobian) {

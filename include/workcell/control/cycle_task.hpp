@@ -124,7 +124,11 @@ class CycleTask final : public Task {
   // This sample's change of the effector's rotation: toward θ (plus the target offset's) while
   // tracking, toward the home rotation otherwise, no faster than rotation_speed.
   double turn(const std::optional<TargetOffset>& offset) const;
-  void finish_with(CyclePhase phase, double now);
+  // Starts the move back to rest at `velocity`, the command's (m/s), so that it does not jump.
+  void begin_return(double now, const Vec3& velocity);
+  // Gives up a cycle the robot has started: back to rest from the command's last velocity, which
+  // mid-interception is far from the belt's.
+  void abort(const Reason& why, double now);
 
   CycleConfig config_;
   std::unique_ptr<planning::PathModel> model_;
@@ -144,6 +148,7 @@ class CycleTask final : public Task {
   std::optional<Reader<TargetOffset>> target_offset_;
   std::int64_t k_ = 0;                     // this release's index
   std::optional<Vec3> approach_velocity_;  // m/s, the command's while intercepting under approach_acceleration
+  Vec3 last_increment_ = Vec3::Zero();     // the increment sent in the last sample
 };
 
 }  // namespace workcell::control

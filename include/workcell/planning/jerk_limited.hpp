@@ -58,8 +58,10 @@ struct JerkLimitedConfig {
   // joint-1 transient is the arrival's, so the departure may be harder (docs/jerk_limited.md).
   double departure_acceleration = acceleration;  // m/s²
   double departure_jerk = jerk;                  // m/s³
-  // The arm's joint velocity and torque limits, checked along the first plan of each interception:
-  // a plan that exceeds one is refused (Refusal::Code::joint_limit). None: not checked.
+  // The arm's joint velocity and torque limits, checked along the first plan of each interception
+  // and along every re-plan for a target speed that has moved by more than the landing tolerance
+  // since the last plan checked: a plan that exceeds one is refused (Refusal::Code::joint_limit;
+  // after the robot has moved, the cycle aborts and returns). None: not checked.
   std::shared_ptr<const JointLimitCheck> joint_limits = nullptr;
 };
 
@@ -70,6 +72,8 @@ class JerkLimitedModel final : public PathModel {
   void reset() override;
   PathStep step(const PathInput& in) override;
   std::vector<std::pair<std::string, double>> parameters() const override;
+  // Plans checked against the joint limits since the last reset.
+  int plans_checked() const { return plans_checked_; }
 
  private:
   std::optional<Refusal> check_joints(const std::array<AxisState, 3>& rel, const std::array<JerkProfile, 3>& plan,
@@ -77,7 +81,9 @@ class JerkLimitedModel final : public PathModel {
 
   JerkLimitedConfig config_;
   bool synchronising_ = false;
-  bool plan_checked_ = false;
+  // The target speed of the last plan checked against the joint limits; none before the first.
+  std::optional<double> checked_speed_;
+  int plans_checked_ = 0;
   // Per axis: its plan has passed its peak velocity, and only the arrival bounds apply.
   std::array<bool, 3> arriving_{};
   Vec3 velocity_ = Vec3::Zero();      // of the command, m/s, cell frame
