@@ -205,9 +205,13 @@ std::optional<Refusal> JerkLimitedModel::check_joints(const std::array<AxisState
       velocity[axis] = target_velocity[axis] + s.velocity;
       acceleration[axis] = s.acceleration;
     }
-    if (const auto excess = config_.joint_limits->check(position, velocity, acceleration))
-      return Refusal{Refusal::Code::joint_limit,
-                     {excess->joint + 1.0, excess->torque ? 1.0 : 0.0, excess->value, excess->limit, time}};
+    const auto excess = config_.joint_limits->check(position, velocity, acceleration);
+    if (!excess) continue;
+    if (excess->kind == JointLimitExcess::Kind::unreachable)
+      return Refusal{Refusal::Code::unreachable, {position.x(), position.y(), position.z(), time}};
+    return Refusal{Refusal::Code::joint_limit,
+                   {excess->joint + 1.0, excess->kind == JointLimitExcess::Kind::torque ? 1.0 : 0.0, excess->value,
+                    excess->limit, time}};
   }
   return std::nullopt;
 }

@@ -36,7 +36,7 @@ JointLimitCheck::JointLimitCheck(const robot::RobotModel& model, const robot::Co
 std::optional<JointLimitExcess> JointLimitCheck::check(const Vec3& position, const Vec3& velocity,
                                                        const Vec3& acceleration) const {
   const auto solution = kinematics_.nearest({kPointingDown, position}, Joints::Zero(), posture_);
-  if (!solution) return std::nullopt;
+  if (!solution) return JointLimitExcess{JointLimitExcess::Kind::unreachable};
   const Joints& q = solution->q;
   // The orientation is held: the tool's angular velocity and acceleration are zero.
   Joints twist = Joints::Zero();
@@ -50,8 +50,10 @@ std::optional<JointLimitExcess> JointLimitCheck::check(const Vec3& position, con
   const Joints qdd = lu.solve(tool_acceleration - drift);
   const Joints tau = dynamics_.inverse(q, qd, qdd);
   for (int j = 0; j < robot::kJoints; ++j) {
-    if (!(std::abs(qd[j]) <= max_velocity_[j])) return JointLimitExcess{j, false, qd[j], max_velocity_[j]};
-    if (!(std::abs(tau[j]) <= max_torque_[j])) return JointLimitExcess{j, true, tau[j], max_torque_[j]};
+    if (!(std::abs(qd[j]) <= max_velocity_[j]))
+      return JointLimitExcess{JointLimitExcess::Kind::velocity, j, qd[j], max_velocity_[j]};
+    if (!(std::abs(tau[j]) <= max_torque_[j]))
+      return JointLimitExcess{JointLimitExcess::Kind::torque, j, tau[j], max_torque_[j]};
   }
   return std::nullopt;
 }

@@ -44,6 +44,10 @@ std::string describe(const Refusal& r) {
       return fmt::format("the planned interception turns joint {} at {:.1f} deg/s {:.2f} s ahead, over its velocity "
                          "limit of {:.1f} deg/s (the robot file's)",
                          static_cast<int>(v[0]), units::to_deg(v[2]), v[4], units::to_deg(v[3]));
+    case Refusal::Code::unreachable:
+      return fmt::format("the planned interception passes ({:.1f}, {:.1f}, {:.1f}) mm {:.2f} s ahead, where the arm "
+                         "has no solution in its posture with the tool pointing down",
+                         v[0] * 1e3, v[1] * 1e3, v[2] * 1e3, v[3]);
   }
   return "unknown path refusal";
 }

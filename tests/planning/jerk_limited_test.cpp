@@ -344,6 +344,32 @@ TEST(JointLimitCheck, ASpeedJitterWithinTheLandingToleranceMakesNoNewCheck) {
   EXPECT_EQ(model.plans_checked(), 1);
 }
 
+TEST(JointLimitCheck, APlanThatLeavesTheArmsReachIsRefusedWhereItLeaves) {
+  // A part 1.1 m across the belt from the base: the PUMA reaches some 0.9 m. Its elbow, straightening
+  // on the way, would first go over its velocity limit; here the limits are out of the way.
+  auto model = puma();
+  *model.max_velocity *= 100;
+  for (auto& drive : *model.drives) drive.max_torque *= 100;
+  JerkLimitedModel jl(checked(model));
+  PathInput in;
+  in.command = Vec3(0.21, 0.42, -0.05);
+  in.part = Vec3(-0.70, 1.10, -0.20);
+  in.belt_speed = 0.1;
+  const PathStep step = jl.step(in);
+  ASSERT_TRUE(step.refusal);
+  EXPECT_EQ(step.refusal->code, Refusal::Code::unreachable);
+  EXPECT_EQ(step.increment, Vec3::Zero());
+  // The first point refused is on the way: beyond the home's y, short of the part's.
+  EXPECT_GT(step.refusal->values[1], 0.42);
+  EXPECT_LE(step.refusal->values[1], 1.10 + 1e-9);
+  EXPECT_GT(step.refusal->values[3], 0.0);
+  EXPECT_NE(describe(*step.refusal).find("no solution in its posture"), std::string::npos) << describe(*step.refusal);
+  // And the check alone says so of a point that far.
+  const auto excess = JointLimitCheck(puma(), {true, true, true}).check(Vec3(0, 1.5, 0), Vec3::Zero(), Vec3::Zero());
+  ASSERT_TRUE(excess);
+  EXPECT_EQ(excess->kind, JointLimitExcess::Kind::unreachable);
+}
+
 TEST(JointLimitCheck, JointVelocitiesMatchTheJacobian) {
   // An independent answer: q̇ from the positions the inverse kinematics give 1 ms apart.
   const auto model = puma();

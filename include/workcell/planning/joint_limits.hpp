@@ -2,6 +2,7 @@
 // The arm's joint velocity and torque limits checked along a planned tool motion: the joint
 // velocities through the inverse kinematics and the Jacobian, the torques through the inverse
 // dynamics (Newton–Euler, with the motors' inertia and friction) of the arm's robot description.
+#include <cstdint>
 #include <optional>
 
 #include "workcell/geometry/vector.hpp"
@@ -11,10 +12,15 @@
 namespace workcell::planning {
 
 struct JointLimitExcess {
-  int joint = 0;        // 0-based
-  bool torque = false;  // false: the velocity limit
-  double value = 0.0;   // rad/s or N·m, signed
-  double limit = 0.0;   // rad/s or N·m
+  enum class Kind : std::uint8_t {
+    velocity,     // a joint faster than its limit
+    torque,       // a joint's torque over its limit
+    unreachable,  // no solution of the inverse kinematics in the posture (joint, value, limit unused)
+  };
+  Kind kind = Kind::velocity;
+  int joint = 0;       // 0-based
+  double value = 0.0;  // rad/s or N·m, signed
+  double limit = 0.0;  // rad/s or N·m
 };
 
 class JointLimitCheck {
@@ -24,9 +30,9 @@ class JointLimitCheck {
   JointLimitCheck(const robot::RobotModel& model, const robot::Configuration& posture, double payload = 0.0);
 
   // The first joint over a limit with the tool (pointing down, as the arm's motion controller holds
-  // it) at `position`, moving with `velocity` and `acceleration` (cell frame); nullopt when there is
-  // none, or when the position has no solution in the posture (the envelope's and the motion
-  // controller's concern). Allocates nothing.
+  // it) at `position`, moving with `velocity` and `acceleration` (cell frame), or the position
+  // itself when it has no solution in the posture (the motion controller would fault there);
+  // nullopt when there is none. Allocates nothing.
   std::optional<JointLimitExcess> check(const Vec3& position, const Vec3& velocity, const Vec3& acceleration) const;
 
  private:

@@ -17,6 +17,8 @@ struct Refusal {
     belt_not_slower_than_robot,  // a speed-limited model cannot move with the part. values: V_r, v_c (m/s)
     joint_limit,  // the plan takes a joint past its limit. values: joint (1-based), 1 torque | 0 velocity, value,
                   // limit (N·m or rad/s), time into the plan (s)
+    unreachable,  // the plan leaves the arm's reach in its posture. values: x, y, z (m, cell frame), time into
+                  // the plan (s)
   };
   Code code = Code::robot_slower_than_belt;
   std::array<double, 5> values{};
