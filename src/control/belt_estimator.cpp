@@ -1,5 +1,7 @@
 #include "workcell/control/belt_estimator.hpp"
 
+#include <cmath>
+
 namespace workcell::control {
 
 BeltEstimate BeltEstimator::update(std::int64_t counts, double resolution, double time) {
@@ -12,7 +14,7 @@ BeltEstimate BeltEstimator::update(std::int64_t counts, double resolution, doubl
 double BeltEstimator::travel_since(std::int64_t counts, double resolution) const {
   // The window's is the readings' difference, as the thesis has it; the filter's the filtered
   // position's, without the reading's quantisation.
-  return config_.method == BeltEstimatorConfig::Method::kalman ? position_ - static_cast<double>(counts) * resolution
+  return config_.method == BeltEstimatorConfig::Method::kalman ? state_[0] - static_cast<double>(counts) * resolution
                                                                : static_cast<double>(counts_ - counts) * resolution;
 }
 
@@ -41,11 +43,8 @@ BeltEstimate BeltEstimator::kalman(std::int64_t counts, double resolution, doubl
   if (!started_) {
     // The first reading fixes the position.
     started_ = true;
-    position_ = z;
-    speed_ = 0.0;
-    p00_ = r;
-    p01_ = 0.0;
-    p11_ = kSpeedPrior;
+    state_ = {z, 0.0, 0.0};
+    covariance_ = Eigen::Vector3d(r, kSpeedPrior, 0.0).asDiagonal();
     time_ = time;
     return {};
   }
@@ -53,29 +52,40 @@ BeltEstimate BeltEstimator::kalman(std::int64_t counts, double resolution, doubl
   if (!(dt > 0.0)) return latest_;
   time_ = time;
   const bool fell = counts < counts_;
-  // Predict: constant speed over dt, the speed a random walk of intensity q (m²/s³).
+  // Predict over dt: the setpoint constant but for a random walk of intensity q, the regulation
+  // error decaying by φ = e^(−dt/T) toward 0 and driven to its variance σ² (σ relative to the
+  // speed), the position their integral; Q the exact noise of that (integrated Gauss–Markov).
   const double q = config_.speed_noise * config_.speed_noise;
-  const auto predict = [&](double p00, double p01, double p11) {
-    p00_ = p00 + dt * (2 * p01 + dt * p11) + q * dt * dt * dt / 3;
-    p01_ = p01 + dt * p11 + q * dt * dt / 2;
-    p11_ = p11 + q * dt;
-  };
-  const double p00 = p00_, p01 = p01_;
-  predict(p00, p01, p11_);
-  position_ += speed_ * dt;
-  const double innovation = z - position_;
-  if (innovation * innovation > kManoeuvreGate * kManoeuvreGate * (p00_ + r)) predict(p00, 0.0, kSpeedPrior);
-  // Correct with the reading.
-  const double s = p00_ + r;
-  const double k0 = p00_ / s, k1 = p01_ / s;
-  position_ += k0 * innovation;
-  speed_ += k1 * innovation;
-  // (I − K·H)·P: two states, well conditioned, so the short form keeps P symmetric and positive.
-  const double n00 = (1 - k0) * p00_, n01 = (1 - k0) * p01_, n11 = p11_ - k1 * p01_;
-  p00_ = n00;
-  p01_ = n01;
-  p11_ = n11;
-  return {speed_, innovation, speed_ < 0.0 && fell};
+  const double tc = config_.regulation_time_constant;
+  const double sigma = config_.regulation * std::abs(state_[1] + state_[2]);
+  const double phi = config_.regulation > 0.0 ? std::exp(-dt / tc) : 1.0;
+  const double decayed = config_.regulation > 0.0 ? tc * (1 - phi) : dt;  // ∫φ over dt
+  Eigen::Matrix3d f;
+  f << 1, dt, decayed, 0, 1, 0, 0, 0, phi;
+  Eigen::Matrix3d noise;
+  const double s2 = sigma * sigma;
+  const double q_pp = q * dt * dt * dt / 3 + 2 * s2 * tc * (dt - 2 * decayed + tc * (1 - phi * phi) / 2);
+  const double q_pe = s2 * tc * (1 - phi) * (1 - phi);
+  noise << q_pp, q * dt * dt / 2, q_pe, q * dt * dt / 2, q * dt, 0, q_pe, 0, s2 * (1 - phi * phi);
+  const Eigen::Matrix3d before = covariance_;
+  covariance_ = f * before * f.transpose() + noise;
+  state_ = f * state_;
+  const double innovation = z - state_[0];
+  if (innovation * innovation > kManoeuvreGate * kManoeuvreGate * (covariance_(0, 0) + r)) {
+    // A change the model cannot explain: the speed known no better than at the start.
+    Eigen::Matrix3d reset = Eigen::Matrix3d::Zero();
+    reset(0, 0) = before(0, 0);
+    reset(1, 1) = kSpeedPrior;
+    covariance_ = f * reset * f.transpose() + noise;
+  }
+  // Correct with the reading (H = [1 0 0]).
+  const double s = covariance_(0, 0) + r;
+  const Eigen::Vector3d gain = covariance_.col(0) / s;
+  state_ += gain * innovation;
+  covariance_ -= gain * covariance_.row(0);
+  covariance_ = (covariance_ + covariance_.transpose()) / 2;
+  const double speed = state_[1] + state_[2];
+  return {speed, innovation, speed < 0.0 && fell};
 }
 
 }  // namespace workcell::control

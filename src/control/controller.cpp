@@ -69,6 +69,8 @@ std::vector<config::Issue> ControllerConfig::validate() const {
             "controller.speed_window_samples", fmt::format("must be 1 to {}", BeltEstimatorConfig::kMaxWindow));
   c.positive(cycle.belt.speed_noise, "controller.belt_speed_noise_mm_s", mm);
   c.non_negative(cycle.belt.count_noise, "controller.belt_count_noise_mm", mm);
+  c.non_negative(cycle.belt.regulation, "controller.belt_regulation_percent", 0.01);
+  c.positive(cycle.belt.regulation_time_constant, "controller.belt_regulation_time_constant_s", 1.0);
   if (cycle.orient_effector) c.positive(cycle.rotation_speed, "path.rotation_speed_deg_s", units::deg);
   c.positive(vision.frame_length, "camera.frame_length_mm", mm);
   c.non_negative(vision.transfer_overhead, "camera.transfer_overhead_ms", ms);

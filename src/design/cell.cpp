@@ -204,8 +204,8 @@ void accept_run_settings(config::Table& root) {
   if (auto task = root.optional_table("vision")) vision::read_station_config(*task);
   accept("workpiece", {"width_mm", "start_x_mm"});
   accept("robot", {"arm", "model", "tool_mm", "controller_model", "controller_tool_mm", "posture", "payload_kg"});
-  accept("controller",
-         {"total_delay_ms", "speed_window_samples", "belt_estimator", "belt_speed_noise_mm_s", "belt_count_noise_mm"});
+  accept("controller", {"total_delay_ms", "speed_window_samples", "belt_estimator", "belt_speed_noise_mm_s",
+                        "belt_count_noise_mm", "belt_regulation_percent", "belt_regulation_time_constant_s"});
   accept("motion_controller", {"alter_quantum_mm", "max_speed_mm_s", "alter_rotation_quantum_deg",
                                "max_rotation_speed_deg_s", "scale_error_pct", "fine_step_ms"});
   accept("path", {"model", "delays", "lead_mm", "solver", "segments", "acceleration_mm_s2", "jerk_mm_s3",

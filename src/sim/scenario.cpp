@@ -204,6 +204,9 @@ void read_timing(config::Table& root, Scenario& s) {
     belt.speed_noise =
         t->number_or("belt_speed_noise_mm_s", 3, Range::between(0, 1e4).with_lo_open(), "mm/s per √s") * mm;
     belt.count_noise = t->number_or("belt_count_noise_mm", 0, Range::between(0, 100), "mm") * mm;
+    belt.regulation = t->number_or("belt_regulation_percent", 0, Range::between(0, 50), "%") / 100;
+    belt.regulation_time_constant =
+        t->number_or("belt_regulation_time_constant_s", 0.5, Range::between(0, 1e3).with_lo_open(), "s");
   } else {
     c.total_delay = c.sample_period + c.preparatory_delay;
   }

@@ -77,18 +77,43 @@ TEST(BeltEstimator, OnASteadyBeltTheKalmanFilterAveragesTheQuantisationOut) {
   EXPECT_LT(e.innovation_rms, 0.06e-3);
 }
 
-TEST(BeltEstimator, OnARegulatedRipplingBeltTheKalmanFilterIsCloserToTheTrueSpeed) {
-  // The regulated-belt scenario's drive: 1 % regulation error (0.5 s), a 0.5 mm/s ripple of 0.8 s.
+// The regulated-belt scenario's drive: 1 % regulation error (0.5 s), a 0.5 mm/s ripple of 0.8 s.
+cell::ConveyorConfig regulated_drive(std::uint64_t seed) {
   cell::ConveyorConfig belt;
   belt.nominal_speed = 0.15;
   belt.regulation_error = 0.01;
   belt.regulation_time_constant = 0.5;
   belt.ripple_amplitude = 0.5e-3;
   belt.ripple_period = 0.8;
-  belt.seed = 42;
-  const Errors e = run(belt, 20.0, 1.0, {});
+  belt.seed = seed;
+  return belt;
+}
+
+TEST(BeltEstimator, OnARegulatedRipplingBeltTheKalmanFilterIsCloserToTheTrueSpeed) {
+  const Errors e = run(regulated_drive(42), 20.0, 1.0, {});
   // Measured: window 1.42 mm/s RMS, Kalman 0.65 mm/s.
   EXPECT_LT(e.kalman_rms, e.window_rms / 2);
+}
+
+TEST(BeltEstimator, WithTheDrivesRegulationModelledTheFilterNeedsNoTuningOfItsRandomWalk) {
+  // The same drive, over three seeds. The random walk alone must be tuned to it: measured RMS
+  // 0.65 mm/s at 3 mm/s per √s, 1.23–1.51 at 0.1–0.3. With the drive's spec (1 %, 0.5 s) as the
+  // regulation error's model, the setpoint's random walk hardly matters: 0.62–0.67 from 0.1 to 3.
+  for (const std::uint64_t seed : {42u, 7u, 99u}) {
+    const cell::ConveyorConfig belt = regulated_drive(seed);
+    BeltEstimatorConfig tuned;  // the random walk at its default, 3 mm/s per √s
+    const double random_walk = run(belt, 20.0, 1.0, tuned).kalman_rms;
+    BeltEstimatorConfig untuned;
+    untuned.speed_noise = 0.1e-3;
+    EXPECT_GT(run(belt, 20.0, 1.0, untuned).kalman_rms, 1.5 * random_walk) << seed;
+    for (const double speed_noise : {0.1e-3, 3e-3}) {
+      BeltEstimatorConfig modelled;
+      modelled.speed_noise = speed_noise;
+      modelled.regulation = 0.01;
+      modelled.regulation_time_constant = 0.5;
+      EXPECT_LT(run(belt, 20.0, 1.0, modelled).kalman_rms, 1.05 * random_walk) << seed << " " << speed_noise;
+    }
+  }
 }
 
 TEST(BeltEstimator, TheKalmanFilterFollowsASpeedStepWithinHalfASecond) {

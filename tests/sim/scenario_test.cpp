@@ -187,6 +187,19 @@ TEST(Scenario, TheBeltEstimatorIsAChoiceAndTheKalmanFilterTracesItsInnovation) {
   const auto s = load_scenario(path, {"controller.belt_estimator=kalman", "controller.belt_speed_noise_mm_s=5"});
   EXPECT_EQ(s.controller.cycle.belt.method, workcell::control::BeltEstimatorConfig::Method::kalman);
   EXPECT_DOUBLE_EQ(s.controller.cycle.belt.speed_noise, 0.005);
+  EXPECT_EQ(s.controller.cycle.belt.regulation, 0.0);  // no regulation model unless the drive's spec is given
+  const auto drive = load_scenario(path, {"controller.belt_estimator=kalman", "controller.belt_regulation_percent=1",
+                                          "controller.belt_regulation_time_constant_s=0.4"});
+  EXPECT_DOUBLE_EQ(drive.controller.cycle.belt.regulation, 0.01);
+  EXPECT_DOUBLE_EQ(drive.controller.cycle.belt.regulation_time_constant, 0.4);
+  for (const char* bad : {"controller.belt_regulation_percent=-1", "controller.belt_regulation_time_constant_s=0"}) {
+    try {
+      load_scenario(path, {bad});
+      FAIL() << "accepted " << bad;
+    } catch (const workcell::config::Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr(std::string("--set ") + std::string(bad).substr(0, std::string(bad).find('='))));
+    }
+  }
   const auto run = simulate(s);
   const auto& columns = run.trace.columns;
   const auto at = std::find(columns.begin(), columns.end(), "belt_innovation_mm");
