@@ -10,7 +10,7 @@
 // and it exposes its innovation (the reading less its prediction) for the trace. A
 // reading the random walk cannot explain (beyond kManoeuvreGate σ: the belt stopped, restarted or
 // stepped) restarts the speed from the readings, as at the start, so the filter does not lag it.
-// Every update is a few dozen flops, without allocation.
+// Every update is a few 3×3 products (some 150 flops), without allocation.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
