@@ -162,6 +162,28 @@ double departure_torque(const RunResult& run, double span) {
   return peak;
 }
 
+// The largest change of the command's increment from one sample to the next (the norm of its
+// second difference, mm) from the departure to the landing increment (the sample τs + τd before the
+// interception time, which falls on the first fine step after); `checked`: the samples measured.
+double largest_step_change(const RunResult& run, int& checked) {
+  const auto x = run.trace.column("command_x_mm"), y = run.trace.column("command_y_mm"),
+             z = run.trace.column("command_z_mm");
+  const auto& mc = run.scenario.plant.motion_controller;
+  const double landing = *run.summary.interception_time - (mc.preparatory_delay + mc.sample_period);
+  const auto& rows = run.trace.rows;
+  double largest = 0.0;
+  checked = 0;
+  for (std::size_t i = 2; i < rows.size() && rows[i].time < landing - run.summary.fine_step; ++i, ++checked) {
+    workcell::Vec3 change = workcell::Vec3::Zero();
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::size_t c = axis == 0 ? x : axis == 1 ? y : z;
+      change[axis] = rows[i].values[c] - 2 * rows[i - 1].values[c] + rows[i - 2].values[c];
+    }
+    largest = std::max(largest, change.norm());
+  }
+  return largest;
+}
+
 TEST(PumaCell, AnApproachAccelerationLimitTakesTheDepartureSpikeAway) {
   // RT's peak τ1 is its departure, a step to V_r from rest (22.4 N·m); limited to 1000 mm/s² it
   // is 8.0 N·m, and the interception is where it was (productive space 982.0 mm either way).
@@ -174,23 +196,28 @@ TEST(PumaCell, AnApproachAccelerationLimitTakesTheDepartureSpikeAway) {
   const auto mt = run_cell("thesis-cell-100");
   const auto mt_limited = run_cell("thesis-cell-100", {"path.approach_acceleration_mm_s2=1000"});
   EXPECT_LT(departure_torque(mt_limited, 0.3), 0.5 * departure_torque(mt, 0.3));
-  // The command's velocity changes by at most 1000 mm/s² · τs a sample until the landing increment
-  // (the sample τs + τd before the interception time, which falls on the first fine step after).
-  const auto x = limited.trace.column("command_x_mm"), y = limited.trace.column("command_y_mm"),
-             z = limited.trace.column("command_z_mm");
-  const auto& mc = limited.scenario.plant.motion_controller;
-  const double landing = *limited.summary.interception_time - (mc.preparatory_delay + mc.sample_period);
-  const auto& rows = limited.trace.rows;
+  // The command's velocity changes by at most 1000 mm/s² · τs a sample until the landing increment.
   int checked = 0;
-  for (std::size_t i = 2; i < rows.size() && rows[i].time < landing - limited.summary.fine_step; ++i, ++checked) {
-    workcell::Vec3 change = workcell::Vec3::Zero();
-    for (int axis = 0; axis < 3; ++axis) {
-      const std::size_t c = axis == 0 ? x : axis == 1 ? y : z;
-      change[axis] = rows[i].values[c] - 2 * rows[i - 1].values[c] + rows[i - 2].values[c];
-    }
-    EXPECT_LE(change.norm(), 1000 * 0.0288 * 0.0288 + 1e-6) << rows[i].time;  // mm
-  }
+  EXPECT_LE(largest_step_change(limited, checked), 1000 * 0.0288 * 0.0288 + 1e-6);  // mm
   EXPECT_GT(checked, 50);
+}
+
+TEST(PumaCell, WithTheCellsErrorSourcesTheApproachAccelerationBoundsRtsReAiming) {
+  // RT re-aims its ellipse every sample; with the belt's regulation and encoder (thesis-rt-100's
+  // error sources) and the Kalman filter, the whole number of samples to the meeting changes now
+  // and then and the aim moves by v_c·τs: the increment jumps (measured 2.04 mm from one sample to
+  // the next). Bounded at 1000 mm/s², its changes stay within a·τs² = 0.83 mm, and the meeting is
+  // where it was (productive space 982.0 mm both).
+  const auto path = scenario_path("thesis-rt-100");
+  const auto free = simulate(load_scenario(path, {"controller.belt_estimator=kalman"}));
+  const auto bounded =
+      simulate(load_scenario(path, {"controller.belt_estimator=kalman", "path.approach_acceleration_mm_s2=1000"}));
+  ASSERT_EQ(bounded.summary.status, "ok") << bounded.summary.reason;
+  int checked = 0;
+  EXPECT_GT(largest_step_change(free, checked), 2.0);
+  EXPECT_LE(largest_step_change(bounded, checked), 1000 * 0.0288 * 0.0288 + 1e-6);
+  EXPECT_GT(checked, 50);
+  EXPECT_NEAR(*bounded.summary.productive_space, *free.summary.productive_space, 1e-3);
 }
 
 TEST(PumaCell, DynamicArmTracksTheCycleWithinItsTorqueLimits) {
