@@ -97,7 +97,7 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
   ny_ = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * band_mm) / cell_mm)) + 1;
   last_x_ = nx_ - 1;
   last_y_ = ny_ - 1;
-  // Built in single precision, as tabulated; stored widened (exactly), converted once, not per look-up.
+  // Built in single precision, as tabulated; the cells' coefficients are worked out widened.
   std::vector<float> d(static_cast<std::size_t>(nx_) * ny_, static_cast<float>(band_mm));
 
   // The sign, row by row: nodes inside the material are negative.
@@ -146,7 +146,13 @@ ContourModel::ContourModel(const Part& part, double cell_mm, double band_mm)
         if (dist < std::abs(cell)) cell = std::copysign(dist, cell);
       }
   }
-  d_.assign(d.begin(), d.end());
+  cells_.reserve(static_cast<std::size_t>(nx_ - 1) * (ny_ - 1));
+  for (int j = 0; j + 1 < ny_; ++j)
+    for (int i = 0; i + 1 < nx_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
+      const double d00 = d[k], d10 = d[k + 1], d01 = d[k + nx_], d11 = d[k + nx_ + 1];
+      cells_.push_back({d00, d10 - d00, d01 - d00, d11 - d10 - d01 + d00});
+    }
   // The second moments about the centroid, by Green's theorem over the true outline.
   double xx = 0, yy = 0, xy = 0;
   for (const auto& s : part.boundary()) {

@@ -94,7 +94,13 @@ class ContourModel {
   int nx_ = 0, ny_ = 0;
   // The last cell's far corner, nx_ − 1 and ny_ − 1: compared with as doubles, converted once.
   double last_x_ = 0, last_y_ = 0;
-  std::vector<double> d_;  // single-precision values
+  // A cell's bilinear interpolant d00 + dx·tx + dy·ty + dxy·tx·ty, from the single-precision values
+  // at its corners: worked out once and stored together, a look-up reads 32 contiguous bytes (not
+  // two rows) and interpolates with four products instead of ten.
+  struct Cell {
+    double d00, dx, dy, dxy;
+  };
+  std::vector<Cell> cells_;  // (nx_ − 1) · (ny_ − 1), row by row
   PrincipalAxis principal_axis_{0, 0};
 };
 
@@ -113,15 +119,15 @@ inline double ContourModel::distance_at_cell(double fx, double fy, double& slope
   const int j = static_cast<int>(fy);
   const double tx = fx - i;
   const double ty = fy - j;
-  const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
-  const double d00 = d_[k], d10 = d_[k + 1], d01 = d_[k + nx_], d11 = d_[k + nx_ + 1];
-  slope_x = (d10 - d00) * (1 - ty) + (d11 - d01) * ty;
-  slope_y = (d01 - d00) * (1 - tx) + (d11 - d10) * tx;
+  const Cell& c = cells_[static_cast<std::size_t>(j) * (nx_ - 1) + i];
+  slope_x = c.dx + c.dxy * ty;
+  slope_y = c.dy + c.dxy * tx;
+  const double d = c.d00 + c.dx * tx + slope_y * ty;
   if (!(slope_x * slope_x + slope_y * slope_y > 1e-24)) {
     slope_x = 1;
     slope_y = 0;
   }
-  return (d00 * (1 - tx) + d10 * tx) * (1 - ty) + (d01 * (1 - tx) + d11 * tx) * ty;
+  return d;
 }
 
 inline double ContourModel::distance(const Vec2& p, Vec2& slope) const {
