@@ -156,16 +156,34 @@ void Analyzer::describe(const Blob& blob, Sighting& s) const {
   // outermost two can be on the hull. Listed level by level, they need no sort.
   const std::size_t levels = static_cast<std::size_t>(blob.bottom.index - blob.top.index) + 2;
   std::vector<double> left(levels, INFINITY), right(levels, -INFINITY);
+  // A row's crossings come one after another: their extremes are kept in registers and stored into
+  // the row's two levels once the row ends (updating the levels per crossing read back, as a pair,
+  // what the crossing before had just stored: a stall at every sample).
+  std::size_t row = levels;  // the row's top level; none yet
+  double row_left = INFINITY, row_right = -INFINITY;
+  auto store_row = [&] {
+    if (row == levels) return;
+    for (std::size_t l = row; l <= row + 1; ++l) {
+      left[l] = std::min(left[l], row_left);
+      right[l] = std::max(right[l], row_right);
+    }
+  };
   for (std::uint32_t i = blob.edge_begin; i < blob.edge_end; ++i) {
     const EdgeSample& e = components_.edges[i];
     if (!e.along_row) continue;
     const double x = e.x2 * sx / 2;
-    const std::size_t level = static_cast<std::size_t>((e.y2 - 1) / 2 - blob.top.index);  // the row's top
-    for (std::size_t l = level; l <= level + 1; ++l) {
-      left[l] = std::min(left[l], x);
-      right[l] = std::max(right[l], x);
+    const std::size_t level = static_cast<std::size_t>((e.y2 - 1) / 2 - blob.top.index);
+    if (level != row) {
+      store_row();
+      row = level;
+      row_left = x;
+      row_right = x;
+    } else {
+      row_left = std::min(row_left, x);
+      row_right = std::max(row_right, x);
     }
   }
+  store_row();
   std::vector<Vec2> corners;
   for (std::size_t l = 0; l < levels; ++l) {
     if (!(left[l] <= right[l])) continue;
