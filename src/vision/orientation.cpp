@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -185,7 +186,7 @@ constexpr double kSameTheta_rad = 0.5 * std::numbers::pi / 180;
 constexpr double kSamePosition_mm = 0.5;
 
 // Samples of a coarse hypothesis scored between tests of its bound.
-constexpr std::size_t kBoundSamples = 8;
+constexpr std::size_t kBoundSamples = 4;
 
 class Fitter {
  public:
@@ -270,17 +271,18 @@ class Fitter {
     double inlier_fraction() const { return n ? static_cast<double>(in) / static_cast<double>(n) : 0.0; }
   };
 
-  // Adds the samples from tally.next up to (not including) end.
-  void accumulate(const Pose& pose, std::size_t stride, std::size_t end, Tally& tally) const {
-    end = std::min(end, samples_.size());
+  // Adds the samples order[tally.next] up to (not including) order[end].
+  void accumulate(const Pose& pose, std::span<const std::uint32_t> order, std::size_t end, Tally& tally) const {
+    end = std::min(end, order.size());
     Tally sum = tally;  // a local copy stays in registers: the samples could alias the caller's
-    for (; sum.next < end; sum.next += stride) sum.add(residual(samples_[sum.next], pose).z2, clip2_);
+    for (; sum.next < end; ++sum.next) sum.add(residual(samples_[order[sum.next]], pose).z2, clip2_);
     tally = sum;
   }
 
   Tally score(double theta, const Vec2& t, std::size_t stride) const {
     Tally tally;
-    accumulate(pose(theta, t), stride, samples_.size(), tally);
+    const Pose at = pose(theta, t);
+    for (std::size_t i = 0; i < samples_.size(); i += stride) tally.add(residual(samples_[i], at).z2, clip2_);
     return tally;
   }
 
@@ -290,11 +292,20 @@ class Fitter {
   // stride-th sample. Branch and bound: a partial sum bounds a hypothesis's score from below (the
   // terms are not negative), so hypotheses are completed in the order of their bound over the first
   // samples, and each is dropped as soon as its bound shows it cannot enter the best two. Ties go to
-  // the earlier hypothesis, as in a plain scan.
+  // the earlier hypothesis, as in a plain scan. The samples are summed in an order whose every
+  // prefix spreads around the outline (0, 16, 8, 24, 4, … of 32): consecutive samples lie along one
+  // stretch of edge, which a wrong angle can fit as well as the right one, so that a partial sum in
+  // outline order bounds little until it is nearly complete.
   std::vector<double> coarse_search(std::span<const double> hypotheses, const Vec2& position,
                                     std::size_t stride) const {
     const std::size_t count = (size() + stride - 1) / stride;
-    const std::size_t head = std::min(size(), stride * kBoundSamples);
+    std::vector<std::uint32_t> order;
+    order.reserve(count);
+    std::size_t gap = std::bit_floor(count);
+    for (std::size_t k = 0; k < count; k += gap) order.push_back(static_cast<std::uint32_t>(k * stride));
+    for (; gap > 1; gap /= 2)
+      for (std::size_t k = gap / 2; k < count; k += gap) order.push_back(static_cast<std::uint32_t>(k * stride));
+    const std::size_t head = std::min(count, kBoundSamples);
     struct Hypothesis {
       Pose pose;
       Tally tally;
@@ -305,7 +316,7 @@ class Fitter {
     coarse.reserve(hypotheses.size());
     for (std::size_t h = 0; h < hypotheses.size(); ++h) {
       Hypothesis& c = coarse.emplace_back(Hypothesis{pose(hypotheses[h], position), {}, 0, h});
-      accumulate(c.pose, stride, head, c.tally);
+      accumulate(c.pose, order, head, c.tally);
       c.bound = c.tally.mean(count);
     }
     std::sort(coarse.begin(), coarse.end(), [](const Hypothesis& a, const Hypothesis& b) {
@@ -314,8 +325,8 @@ class Fitter {
     double best[2] = {INFINITY, INFINITY};
     std::size_t best_index[2] = {hypotheses.size(), hypotheses.size()};
     for (Hypothesis& c : coarse) {
-      while (c.bound <= best[1] && c.tally.next < size()) {
-        accumulate(c.pose, stride, c.tally.next + stride * kBoundSamples, c.tally);
+      while (c.bound <= best[1] && c.tally.next < count) {
+        accumulate(c.pose, order, c.tally.next + kBoundSamples, c.tally);
         c.bound = c.tally.mean(count);
       }
       if (c.bound > best[1]) continue;
