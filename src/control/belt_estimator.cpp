@@ -72,7 +72,10 @@ BeltEstimate BeltEstimator::kalman(std::int64_t counts, double resolution, doubl
   state_ = f * state_;
   const double innovation = z - state_[0];
   if (innovation * innovation > kManoeuvreGate * kManoeuvreGate * (covariance_(0, 0) + r)) {
-    // A change the model cannot explain: the speed known no better than at the start.
+    // A change the model cannot explain: the speed known no better than at the start, and all of
+    // it setpoint (the regulation error estimated before the change is not left to decay).
+    state_[1] += state_[2];
+    state_[2] = 0.0;
     Eigen::Matrix3d reset = Eigen::Matrix3d::Zero();
     reset(0, 0) = before(0, 0);
     reset(1, 1) = kSpeedPrior;

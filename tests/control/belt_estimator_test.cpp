@@ -138,20 +138,28 @@ TEST(BeltEstimator, AfterAnAbruptStopTheKalmanFilterRestartsItsSpeedAndSeesNoRev
   config.stop_time = 2.0;
   config.restart_time = 3.0;
   config.max_acceleration = 10.0;
-  cell::Conveyor belt(config);
-  const cell::BeltEncoder encoder(kResolution);
-  BeltEstimatorConfig c;
-  c.method = BeltEstimatorConfig::Method::kalman;
-  BeltEstimator kalman(c);
-  double worst_stopped = 0.0;
-  for (int k = 0; k * kTau < 2.9; ++k) {
-    const double t = k * kTau;
-    while (belt.time() < t - 1e-12) belt.advance(belt.time() + kFineStep);
-    const auto est = kalman.update(encoder.counts(belt.position()), kResolution, t);
-    EXPECT_FALSE(est.reversed) << t;
-    if (t > 2.0 + 3 * kTau) worst_stopped = std::max(worst_stopped, std::abs(est.speed));
+  // The same with the drive regulating to 1 % and the filter given that model (and a slow setpoint
+  // walk): the regulation error it had estimated restarts with the speed, it is not left to decay
+  // (left, the stopped belt read up to 0.39 mm/s; measured now at most 6·10⁻⁶ mm/s either way).
+  for (const double regulation : {0.0, 0.01}) {
+    config.regulation_error = regulation;
+    cell::Conveyor belt(config);
+    const cell::BeltEncoder encoder(kResolution);
+    BeltEstimatorConfig c;
+    c.method = BeltEstimatorConfig::Method::kalman;
+    c.regulation = regulation;
+    if (regulation > 0.0) c.speed_noise = 0.1e-3;
+    BeltEstimator kalman(c);
+    double worst_stopped = 0.0;
+    for (int k = 0; k * kTau < 2.9; ++k) {
+      const double t = k * kTau;
+      while (belt.time() < t - 1e-12) belt.advance(belt.time() + kFineStep);
+      const auto est = kalman.update(encoder.counts(belt.position()), kResolution, t);
+      EXPECT_FALSE(est.reversed) << t;
+      if (t > 2.0 + 3 * kTau) worst_stopped = std::max(worst_stopped, std::abs(est.speed));
+    }
+    EXPECT_LT(worst_stopped, 0.1e-3) << regulation;
   }
-  EXPECT_LT(worst_stopped, 1e-3);
 }
 
 TEST(BeltEstimator, ABeltRunningBackwardsIsReportedByBoth) {
