@@ -174,12 +174,20 @@ namespace {
 // its error there is σ = pixel / √12; projected on the outline's normal n it is σ / |n · line|,
 // floored at 0.3 (grazing lines say little). With the model's slope m (the normal's direction, not
 // of unit length) that is σ_n² = σ² · max(0.09 m², (m · line)²) / m²: no root, one quotient.
-struct Residual {
-  double d;       // signed distance in the image (mm)
-  double z2;      // (d / σ_n)²
-  double mx, my;  // m, in the image
-  double weight;  // 1 / (σ_n² · m²): the Gauss–Newton weight of a Jacobian taken along m
+template <class T>
+struct ResidualOf {
+  T d;       // signed distance in the image (mm)
+  T z2;      // (d / σ_n)²
+  T mx, my;  // m, in the image
+  T m2;      // |m|²
+  T weight;  // 1 / (σ_n² · m²): the Gauss–Newton weight of a Jacobian taken along m
 };
+using Lanes = ContourModel::Lanes;
+using Residual = ResidualOf<double>;
+using Residuals = ResidualOf<Lanes>;  // of two samples, one in each lane
+
+double larger(double a, double b) { return std::max(a, b); }
+Lanes larger(Lanes a, Lanes b) { return a < b ? b : a; }  // std::max's choice, lane by lane
 
 // Closer than this to a pose another start has converged to, a start would end there too.
 constexpr double kSameTheta_rad = 0.5 * std::numbers::pi / 180;
@@ -233,27 +241,49 @@ class Fitter {
 
   // A sample with what its sampling line implies, worked out once: row and column samples come
   // mixed in no pattern, so choosing per evaluation would be a branch mispredicted at every turn.
-  // In scalars, as is everything the residual touches: the compiler keeps them in registers, where
-  // two-vectors cost shuffles.
+  // Fields, not two-vectors: a pair of samples puts each field in the two lanes of one vector
+  // (residuals), where one sample's x and y side by side would cost shuffles.
   struct Sample {
     double x_mm, y_mm;
     double line_x, line_y;  // the sampling line's direction, (1, 0) along a row or (0, 1) along a column
     double variance;        // σ² of the sample's position along it
   };
 
+  // What follows the model's look-up, for one sample or two side by side.
+  template <class T>
+  ResidualOf<T> weigh(T dist, T gx, T gy, T line_x, T line_y, T variance, const Pose& pose) const {
+    dist = dist * k_;
+    const T mx = pose.c * gx + pose.s * gy;  // m = R(θ) · diag(1, −1) · g
+    const T my = pose.s * gx - pose.c * gy;
+    const T m2 = mx * mx + my * my;
+    const T across = mx * line_x + my * line_y;  // mx or my exactly: the other term is ±0
+    const T weight = 1.0 / (variance * larger(0.09 * m2, across * across));
+    return {dist, dist * dist * m2 * weight, mx, my, m2, weight};
+  }
+
   Residual residual(const Sample& f, const Pose& pose) const {
-    const double c = pose.c;
-    const double s = pose.s;
     double gx, gy;
     const double dist = model_.distance_at_cell(pose.a * f.x_mm + pose.b * f.y_mm + pose.ex,
-                                                pose.b * f.x_mm - pose.a * f.y_mm + pose.ey, gx, gy) *
-                        k_;
-    const double mx = c * gx + s * gy;  // m = R(θ) · diag(1, −1) · g
-    const double my = s * gx - c * gy;
-    const double m2 = mx * mx + my * my;
-    const double across = mx * f.line_x + my * f.line_y;  // mx or my exactly: the other term is ±0
-    const double weight = 1 / (f.variance * std::max(0.09 * m2, across * across));
-    return {dist, dist * dist * m2 * weight, mx, my, weight};
+                                                pose.b * f.x_mm - pose.a * f.y_mm + pose.ey, gx, gy);
+    return weigh(dist, gx, gy, f.line_x, f.line_y, f.variance, pose);
+  }
+
+  // The residuals of two samples, bit for bit those of each alone.
+  Residuals residuals(const Sample& f, const Sample& g, const Pose& pose) const {
+    const Lanes x{f.x_mm, g.x_mm};
+    const Lanes y{f.y_mm, g.y_mm};
+    const Lanes fx = pose.a * x + pose.b * y + pose.ex;
+    const Lanes fy = pose.b * x - pose.a * y + pose.ey;
+    Lanes dist, gx, gy;
+    if (!model_.distance_at_cells(fx, fy, dist, gx, gy))
+      for (int l = 0; l < 2; ++l) {
+        double sx, sy;
+        dist[l] = model_.distance_at_cell(fx[l], fy[l], sx, sy);
+        gx[l] = sx;
+        gy[l] = sy;
+      }
+    return weigh(dist, gx, gy, Lanes{f.line_x, g.line_x}, Lanes{f.line_y, g.line_y}, Lanes{f.variance, g.variance},
+                 pose);
   }
 
   // A running sum of truncated squared residuals over every stride-th sample.
@@ -275,14 +305,25 @@ class Fitter {
   void accumulate(const Pose& pose, std::span<const std::uint32_t> order, std::size_t end, Tally& tally) const {
     end = std::min(end, order.size());
     Tally sum = tally;  // a local copy stays in registers: the samples could alias the caller's
-    for (; sum.next < end; ++sum.next) sum.add(residual(samples_[order[sum.next]], pose).z2, clip2_);
+    for (; sum.next + 1 < end; sum.next += 2) {
+      const Residuals r = residuals(samples_[order[sum.next]], samples_[order[sum.next + 1]], pose);
+      sum.add(r.z2[0], clip2_);
+      sum.add(r.z2[1], clip2_);
+    }
+    if (sum.next < end) sum.add(residual(samples_[order[sum.next++]], pose).z2, clip2_);
     tally = sum;
   }
 
   Tally score(double theta, const Vec2& t, std::size_t stride) const {
     Tally tally;
     const Pose at = pose(theta, t);
-    for (std::size_t i = 0; i < samples_.size(); i += stride) tally.add(residual(samples_[i], at).z2, clip2_);
+    std::size_t i = 0;
+    for (; i + stride < samples_.size(); i += 2 * stride) {
+      const Residuals r = residuals(samples_[i], samples_[i + stride], at);
+      tally.add(r.z2[0], clip2_);
+      tally.add(r.z2[1], clip2_);
+    }
+    if (i < samples_.size()) tally.add(residual(samples_[i], at).z2, clip2_);
     return tally;
   }
 
@@ -363,24 +404,24 @@ class Fitter {
                               const std::optional<Found>& found = std::nullopt) const {
     for (int it = 0; it < options_.refine_iterations; ++it) {
       const double clip = widen && it < 3 ? 2 * options_.clip : options_.clip;
-      // The normal equations' upper triangle and right side, summed in scalars (in registers).
-      double h00 = 1e-9, h01 = 0, h02 = 0, h11 = 1e-9, h12 = 0, h22 = 1e-9, b0 = 0, b1 = 0, b2 = 0;
+      // The normal equations' upper triangle and right side, summed lane by lane (in registers):
+      // the even-numbered samples' terms in one lane, the odd-numbered in the other.
+      Lanes h00{}, h01{}, h02{}, h11{}, h12{}, h22{}, b0{}, b1{}, b2{};
       Tally tally;
       int used = 0;
       const Pose at = pose(theta, t);
-      for (std::size_t i = 0; i < samples_.size(); i += stride) {
-        const Sample& f = samples_[i];
-        const Residual r = residual(f, at);
-        tally.add(r.z2, clip2_);
-        if (r.z2 > clip * clip) continue;
-        const double arm_x = f.x_mm - at.tx;
-        const double arm_y = f.y_mm - at.ty;
+      const double clip_z2 = clip * clip;
+      // Adds the terms of a pair's first `lanes` samples.
+      auto add = [&](const Residuals& r, const Lanes& arm_x, const Lanes& arm_y, int lanes) {
         // d rises as the model turns away (−m · J·arm) or moves away (−m) from the sample.
-        const double j0 = -(r.mx * -arm_y + r.my * arm_x);
-        const double j1 = -r.mx;
-        const double j2 = -r.my;
-        const double w = r.weight;
-        const double wd = w * std::sqrt(r.mx * r.mx + r.my * r.my) * r.d;
+        const Lanes j0 = -(r.mx * -arm_y + r.my * arm_x);
+        const Lanes j1 = -r.mx;
+        const Lanes j2 = -r.my;
+        // An outlier's terms are zeroed: no branch on the quotient.
+        const auto filled = Lanes{0, 1} < static_cast<double>(lanes);
+        const auto kept = ~(r.z2 > clip_z2) & filled;
+        const Lanes w = kept ? r.weight : Lanes{};
+        const Lanes wd = w * Lanes{std::sqrt(r.m2[0]), std::sqrt(r.m2[1])} * r.d;
         h00 += w * j0 * j0;
         h01 += w * j0 * j1;
         h02 += w * j0 * j2;
@@ -390,12 +431,26 @@ class Fitter {
         b0 += wd * j0;
         b1 += wd * j1;
         b2 += wd * j2;
-        ++used;
+        used -= static_cast<int>(kept[0] + kept[1]);  // a true lane is −1
+        for (int l = 0; l < lanes; ++l) tally.add(r.z2[l], clip2_);
+      };
+      std::size_t i = 0;
+      for (; i + stride < samples_.size(); i += 2 * stride) {
+        const Sample& f = samples_[i];
+        const Sample& g = samples_[i + stride];
+        add(residuals(f, g, at), Lanes{f.x_mm, g.x_mm} - at.tx, Lanes{f.y_mm, g.y_mm} - at.ty, 2);
+      }
+      if (i < samples_.size()) {
+        const Sample& f = samples_[i];
+        add(residuals(f, f, at), Lanes{f.x_mm, f.x_mm} - at.tx, Lanes{f.y_mm, f.y_mm} - at.ty, 1);
       }
       if (used < 3) return tally;
+      auto both = [](const Lanes& v) { return v[0] + v[1]; };
+      const double ridge = 1e-9;  // keeps the normal equations solvable when a direction is unseen
       Eigen::Matrix3d h;
-      h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
-      const Eigen::Vector3d step = -h.ldlt().solve(Eigen::Vector3d(b0, b1, b2));
+      h << ridge + both(h00), both(h01), both(h02), both(h01), ridge + both(h11), both(h12), both(h02), both(h12),
+          ridge + both(h22);
+      const Eigen::Vector3d step = -h.ldlt().solve(Eigen::Vector3d(both(b0), both(b1), both(b2)));
       if (std::abs(step[0]) < 2e-5 && std::hypot(step[1], step[2]) < 1e-3) return tally;
       theta += step[0];
       t += Vec2(step[1], step[2]);

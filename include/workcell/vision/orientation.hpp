@@ -82,6 +82,11 @@ class ContourModel {
   // into each pose's transform, and calls this thousands of times per part (inline). The slope is
   // the gradient per cell; far outside the grid it points along p, scaled by per_cell.
   double distance_at_cell(double fx, double fy, double& slope_x, double& slope_y) const;
+  // Two grid points side by side, one in each lane: the fit scores its samples in pairs, so that
+  // one packed instruction does the work of two (the quotient of its weight above all). True when
+  // both lie inside the grid on a slope; otherwise nothing is written, and each is looked up alone.
+  using Lanes = double __attribute__((vector_size(16)));
+  bool distance_at_cells(Lanes fx, Lanes fy, Lanes& distance, Lanes& slope_x, Lanes& slope_y) const;
   const Vec2& grid_origin() const { return origin_; }
   double per_cell() const { return per_cell_; }
 
@@ -101,6 +106,13 @@ class ContourModel {
     double d00, dx, dy, dxy;
   };
   std::vector<Cell> cells_;  // (nx_ − 1) · (ny_ − 1), row by row
+  // The interpolant and its gradient at (tx, ty) within a cell, for one point or two in lanes.
+  template <class T>
+  static T interpolate(T d00, T dx, T dy, T dxy, T tx, T ty, T& slope_x, T& slope_y) {
+    slope_x = dx + dxy * ty;
+    slope_y = dy + dxy * tx;
+    return d00 + dx * tx + slope_y * ty;
+  }
   PrincipalAxis principal_axis_{0, 0};
 };
 
@@ -120,14 +132,32 @@ inline double ContourModel::distance_at_cell(double fx, double fy, double& slope
   const double tx = fx - i;
   const double ty = fy - j;
   const Cell& c = cells_[static_cast<std::size_t>(j) * (nx_ - 1) + i];
-  slope_x = c.dx + c.dxy * ty;
-  slope_y = c.dy + c.dxy * tx;
-  const double d = c.d00 + c.dx * tx + slope_y * ty;
+  const double d = interpolate(c.d00, c.dx, c.dy, c.dxy, tx, ty, slope_x, slope_y);
   if (!(slope_x * slope_x + slope_y * slope_y > 1e-24)) {
     slope_x = 1;
     slope_y = 0;
   }
   return d;
+}
+
+inline bool ContourModel::distance_at_cells(Lanes fx, Lanes fy, Lanes& distance, Lanes& slope_x, Lanes& slope_y) const {
+  const auto inside = (fx >= 0.0) & (fy >= 0.0) & (fx < last_x_) & (fy < last_y_);
+  if (!(inside[0] & inside[1])) return false;
+  const int i0 = static_cast<int>(fx[0]), i1 = static_cast<int>(fx[1]);
+  const int j0 = static_cast<int>(fy[0]), j1 = static_cast<int>(fy[1]);
+  const Lanes tx = fx - Lanes{static_cast<double>(i0), static_cast<double>(i1)};
+  const Lanes ty = fy - Lanes{static_cast<double>(j0), static_cast<double>(j1)};
+  const Cell& a = cells_[static_cast<std::size_t>(j0) * (nx_ - 1) + i0];
+  const Cell& b = cells_[static_cast<std::size_t>(j1) * (nx_ - 1) + i1];
+  Lanes sx, sy;
+  const Lanes d =
+      interpolate(Lanes{a.d00, b.d00}, Lanes{a.dx, b.dx}, Lanes{a.dy, b.dy}, Lanes{a.dxy, b.dxy}, tx, ty, sx, sy);
+  const auto sloped = sx * sx + sy * sy > 1e-24;
+  if (!(sloped[0] & sloped[1])) return false;
+  distance = d;
+  slope_x = sx;
+  slope_y = sy;
+  return true;
 }
 
 inline double ContourModel::distance(const Vec2& p, Vec2& slope) const {
