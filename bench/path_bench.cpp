@@ -9,12 +9,16 @@
 #include <numbers>
 
 #include "workcell/planning/jerk_limited.hpp"
+#include "workcell/planning/joint_limits.hpp"
 #include "workcell/planning/minimum_time.hpp"
+#include "workcell/planning/point_to_point.hpp"
 #include "workcell/planning/reduced_torque.hpp"
+#include "workcell/robot/model.hpp"
 
 namespace {
 
 using namespace workcell::planning;
+using workcell::Vec3;
 
 constexpr double t800 = 1.11e-3, ibm_at = 8.5e-3;  // s per linearised solve (3.5.6)
 const ControllerTiming thesis_timing{0.0288, 0.0673, 0.0961};
@@ -70,6 +74,24 @@ void BM_JerkLimitedStep(benchmark::State& state) {
   replay_interception(state, jl);
 }
 BENCHMARK(BM_JerkLimitedStep);
+
+// Fitting the thesis cell's return (synchronisation's end to home, leaving at the belt's 100 mm/s)
+// to the PUMA's joint limits, once per return: argument 0 the scenario's 200 mm/s and 1 m/s²,
+// which keep them (one walk of the move); 1 at 1000 mm/s and 20 m/s², slowed to 66 % by bisection.
+void BM_ReturnFit(benchmark::State& state) {
+  auto model = workcell::robot::load_robot(workcell::robot::resolve_robot("puma560"));
+  model.tool.position = Vec3(0, 0, 0.15625);
+  const JointLimitCheck check(model, {true, true, true});
+  const MoveLimits limits = state.range(0) == 0 ? MoveLimits{0.2, 1.0} : MoveLimits{1.0, 20.0};
+  FittedMove fit;
+  for (auto _ : state) {
+    fit = fit_to_joint_limits(limits, thesis_timing.sample_period, Vec3(0.45, 0.50, -0.20), Vec3(0.1, 0, 0),
+                              Vec3(0.21, 0.42, -0.05), check);
+    benchmark::DoNotOptimize(fit);
+  }
+  state.counters["scale"] = fit.scale;
+}
+BENCHMARK(BM_ReturnFit)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ReducedTorqueStepExact(benchmark::State& state) {
   ReducedTorqueModel rt({robot_speed, lead, EllipseSolver::exact, 3, thesis_timing});

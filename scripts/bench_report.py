@@ -98,6 +98,8 @@ def summary(runs):
     t.span("reduced-torque step, linearised, 1–4 segments",
            [f"BM_ReducedTorqueStepLinearised/{n}" for n in range(1, 5)])
     t.time("jerk-limited step, three axes re-planned", "BM_JerkLimitedStep")
+    t.time("return fitted to the joint limits, once per return (kept)", "BM_ReturnFit/0")
+    t.time("return fitted to the joint limits (slowed, by bisection)", "BM_ReturnFit/1")
     t.time("elliptic integral E(φ \\| k)", "BM_LegendreE_Ours", "BM_LegendreE_StdEllint2", "std::ellint_2")
     t.simulation("thesis cycle (17.8 s), PUMA kinematic arm", "BM_SimulateThesisCycle/kinematic")
     t.simulation("thesis cycle, PUMA dynamic arm", "BM_SimulateThesisCycle/dynamic")

@@ -58,6 +58,13 @@ void CycleTask::begin_return(double now, const Vec3& velocity) {
   phase_ = CyclePhase::ret;
   events_.return_time = now;
   events_.return_command = streamer_.desired();
+  planning::MoveLimits limits = config_.return_move;
+  if (config_.joint_limits) {
+    events_.return_fit = planning::fit_to_joint_limits(config_.return_move, timing_.sample_period, streamer_.desired(),
+                                                       velocity, rest_position(), *config_.joint_limits);
+    limits = events_.return_fit->limits;
+  }
+  return_move_ = planning::PointToPoint(limits, timing_.sample_period);
   return_move_.start(velocity);
 }
 

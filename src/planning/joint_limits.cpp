@@ -1,5 +1,9 @@
 #include "workcell/planning/joint_limits.hpp"
 
+#include "workcell/geometry/units.hpp"
+
+#include <fmt/core.h>
+
 #include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
@@ -24,6 +28,20 @@ robot::DynamicsOptions carrying(double payload) {
 }
 
 }  // namespace
+
+std::string describe(const JointLimitExcess& excess) {
+  switch (excess.kind) {
+    case JointLimitExcess::Kind::velocity:
+      return fmt::format("joint {} at {:.1f} deg/s, over its velocity limit of {:.1f} deg/s", excess.joint + 1,
+                         units::to_deg(excess.value), units::to_deg(excess.limit));
+    case JointLimitExcess::Kind::torque:
+      return fmt::format("joint {} at {:.1f} N·m, over its torque limit of {:.1f} N·m", excess.joint + 1, excess.value,
+                         excess.limit);
+    case JointLimitExcess::Kind::unreachable:
+      return "a point where the arm has no solution in its posture with the tool pointing down";
+  }
+  return "?";
+}
 
 JointLimitCheck::JointLimitCheck(const robot::RobotModel& model, const robot::Configuration& posture, double payload)
     : kinematics_(model), dynamics_(model, carrying(payload)), posture_{posture.right, posture.up, posture.flip} {

@@ -256,12 +256,15 @@ void read_path(config::Table p, Scenario& s) {
       settings.departure_acceleration = *a * mm;
     if (const auto j = p.optional_number("departure_jerk_mm_s3", Range::between(0, 1e8).with_lo_open(), "mm/s³"))
       settings.departure_jerk = *j * mm;
-    // The arm's joint limits, when its robot file gives the dynamics and the velocity limits.
-    const auto& arm = s.plant.arm;
-    if (arm.has_joints() && arm.model && arm.model->links && arm.model->drives && arm.model->max_velocity)
-      settings.joint_limits = std::make_shared<planning::JointLimitCheck>(*arm.model, arm.posture, arm.payload);
   }
   auto& cycle = s.controller.cycle;
+  // The arm's joint limits, when its robot file gives the dynamics and the velocity limits: the
+  // jerk-limited model plans within them, and every model's return is fitted to them.
+  const auto& arm = s.plant.arm;
+  if (arm.has_joints() && arm.model && arm.model->links && arm.model->drives && arm.model->max_velocity) {
+    cycle.joint_limits = std::make_shared<planning::JointLimitCheck>(*arm.model, arm.posture, arm.payload);
+    if (path.model->jerk_limited) settings.joint_limits = cycle.joint_limits;
+  }
   if (const auto a = p.optional_number("approach_acceleration_mm_s2", Range::between(0, 1e6).with_lo_open(), "mm/s²"))
     cycle.approach_acceleration = *a * mm;
   cycle.orient_effector = p.boolean_or("orient_effector", false);

@@ -285,6 +285,9 @@ RunResult Recorder::finish(const PlantDetails& details, const std::optional<robo
     sum.reason = fmt::format("the cycle had not ended after max_time_s = {} s (phase: {})", s.simulation.max_time,
                              control::to_string(cycle.phase()));
   }
+  // A return slowed to the joints' limits, or over them even so: always said.
+  if (ev.return_fit && ev.return_fit->at_full_scale)
+    sum.reason += fmt::format("{}{}", sum.reason.empty() ? "" : "; ", planning::describe(*ev.return_fit));
   // A clipped command is a path the robot did not follow: always said.
   if (sum.clipped_samples > 0)
     sum.reason +=

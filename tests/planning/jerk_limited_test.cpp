@@ -10,6 +10,7 @@
 #include <string>
 
 #include "workcell/geometry/units.hpp"
+#include "workcell/planning/point_to_point.hpp"
 #include "workcell/robot/model.hpp"
 
 using workcell::Vec3;
@@ -391,6 +392,75 @@ TEST(JointLimitCheck, JointVelocitiesMatchTheJacobian) {
   (*tight.max_velocity)[0] = 1.01 * std::abs(qd[0]);
   const auto within = JointLimitCheck(tight, {true, true, true}).check(p, v, Vec3::Zero());
   EXPECT_TRUE(!within || within->joint != 0);
+}
+
+// The thesis cell's return: from the end of synchronisation, moving with the belt at 100 mm/s, to
+// home.
+const Vec3 kSyncEnd(0.45, 0.50, -0.20), kBeltVelocity(0.1, 0, 0), kHome(0.21, 0.42, -0.05);
+constexpr double kSample = 0.0288;
+
+FittedMove fit_return(const workcell::robot::RobotModel& model, const MoveLimits& limits) {
+  const JointLimitCheck check(model, {true, true, true});
+  return fit_to_joint_limits(limits, kSample, kSyncEnd, kBeltVelocity, kHome, check);
+}
+
+// Whether the move at `limits`, stepped sample by sample, keeps the check: an independent walk.
+bool keeps_limits(const workcell::robot::RobotModel& model, const MoveLimits& limits) {
+  const JointLimitCheck check(model, {true, true, true});
+  PointToPoint move(limits, kSample);
+  move.start(kBeltVelocity);
+  Vec3 command = kSyncEnd, before = kBeltVelocity;
+  while (!move.arrived()) {
+    const Vec3 step = move.step(command, kHome);
+    command += step;
+    const Vec3 v = move.arrived() ? Vec3::Zero() : Vec3(step / kSample);
+    if (check.check(command, v, (v - before) / kSample)) return false;
+    before = v;
+  }
+  return true;
+}
+
+TEST(ReturnFit, TheThesisReturnKeepsThePumasLimitsAtFullSpeed) {
+  const auto fit = fit_return(puma(), MoveLimits{0.2, 1.0});
+  EXPECT_FALSE(fit.at_full_scale);
+  EXPECT_EQ(fit.scale, 1.0);
+  EXPECT_EQ(fit.limits.speed, 0.2);
+  EXPECT_EQ(describe(fit), "");
+}
+
+TEST(ReturnFit, AReturnTooFastForAJointIsSlowedToTheFastestThatKeepsItsLimits) {
+  // 1 m/s and 20 m/s²: the first sample's acceleration asks joint 2 for more than its torque.
+  const MoveLimits fast{1.0, 20.0};
+  const auto fit = fit_return(puma(), fast);
+  ASSERT_TRUE(fit.at_full_scale);
+  EXPECT_EQ(fit.at_full_scale->kind, JointLimitExcess::Kind::torque);
+  EXPECT_EQ(fit.at_full_scale->joint, 1);
+  EXPECT_GT(std::abs(fit.at_full_scale->value), fit.at_full_scale->limit);
+  EXPECT_TRUE(fit.feasible);
+  EXPECT_GT(fit.scale, FittedMove::kSlowestScale);
+  EXPECT_LT(fit.scale, 1.0);
+  EXPECT_DOUBLE_EQ(fit.limits.speed, fast.speed * fit.scale);
+  EXPECT_DOUBLE_EQ(fit.limits.acceleration, fast.acceleration * fit.scale * fit.scale);
+  // The fit keeps the limits, and a scale 2 % faster would not: the largest, to the bisection's 1 %.
+  EXPECT_TRUE(keeps_limits(puma(), fit.limits));
+  const double faster = fit.scale + 0.02;
+  EXPECT_FALSE(keeps_limits(puma(), MoveLimits{fast.speed * faster, fast.acceleration * faster * faster}));
+  const std::string text = describe(fit);
+  EXPECT_NE(text.find("the return ran at"), std::string::npos) << text;
+  EXPECT_NE(text.find("joint 2 at"), std::string::npos) << text;
+  EXPECT_NE(text.find("over its torque limit"), std::string::npos) << text;
+}
+
+TEST(ReturnFit, AReturnOverALimitEvenAtItsSlowestIsSaidToBeInfeasible) {
+  // Joint 2 holds the arm up against gravity with tens of N·m: 20 N·m is not enough at any speed.
+  auto model = puma();
+  auto& drive = (*model.drives)[1];
+  drive.max_torque = 20.0 / std::abs(drive.gear_ratio);
+  const auto fit = fit_return(model, MoveLimits{0.2, 1.0});
+  ASSERT_TRUE(fit.at_full_scale);
+  EXPECT_FALSE(fit.feasible);
+  EXPECT_EQ(fit.scale, FittedMove::kSlowestScale);
+  EXPECT_NE(describe(fit).find("even at 5 % of its speed"), std::string::npos) << describe(fit);
 }
 
 }  // namespace

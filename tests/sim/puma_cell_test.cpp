@@ -123,6 +123,33 @@ TEST(PumaCell, JerkLimitedRunKeepsEveryJointWithinItsLimits) {
   }
 }
 
+TEST(PumaCell, AReturnTooFastForTheArmIsSlowedUntilItKeepsTheJointsLimits) {
+  // 1000 mm/s and 20 m/s²: at its first sample the return would ask joint 2 for 246.3 N·m of its
+  // 186.4; fitted, it runs at 45 % (451 mm/s), and the arm's torques over the return, by its
+  // Newton–Euler with friction, stay within the robot file's limits. Any model: here MT's.
+  const auto run =
+      run_cell("thesis-cell-100", {"robot.return_speed_mm_s=1000", "robot.return_acceleration_mm_s2=20000"});
+  ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
+  EXPECT_NE(run.summary.reason.find("the return ran at 45 % of its speed limits"), std::string::npos)
+      << run.summary.reason;
+  EXPECT_NE(run.summary.reason.find("joint 2 at 246.3 N·m, over its torque limit of 186.4 N·m"), std::string::npos)
+      << run.summary.reason;
+  const workcell::robot::Joints max_torque = run.scenario.plant.arm.model->max_joint_torque();
+  const auto& tr = run.trace;
+  double strongest = 0.0;
+  for (int j = 0; j < 6; ++j) {
+    const auto tau = tr.column("tau" + std::to_string(j + 1) + "_nm");
+    for (const auto& row : tr.rows)
+      if (std::string_view(row.phase) == "return") {
+        EXPECT_LT(std::abs(row.values[tau]), max_torque[j]) << "joint " << j + 1 << " at " << row.time;
+        if (j == 1) strongest = std::max(strongest, std::abs(row.values[tau]));
+      }
+  }
+  EXPECT_GT(strongest, 0.3 * max_torque[1]);  // the return does load joint 2
+  // At the scenario's own 200 mm/s and 1 m/s² the return is not touched.
+  EXPECT_EQ(run_cell("thesis-cell-100").summary.reason.find("the return"), std::string::npos);
+}
+
 TEST(PumaCell, AJerkLimitedInterceptionBeyondTheArmsTorqueIsRefusedBeforeItMoves) {
   // The scenario's check reaches the model: 40 kg at the tool needs more than the elbow's (joint 3's)
   // 89.4 N·m from the first sample of the plan on (138.5 N·m), so the plan is refused and the robot

@@ -46,6 +46,9 @@ struct CycleConfig {
   Vec3 waiting_position = Vec3::Zero();  // schemes 2 and 3
   Envelope envelope;
   planning::MoveLimits return_move;
+  // The arm's joint limits: every return is fitted to them (planning::fit_to_joint_limits) when it
+  // begins. None: the return keeps return_move (an arm without joints, or without the data).
+  std::shared_ptr<const planning::JointLimitCheck> joint_limits;
   BeltEstimatorConfig belt;  // how v_c[k] is measured from the encoder
   // Turn the effector to the part's orientation θ while tracking it (the thesis synchronises "with
   // the robot rotated to the part's orientation", I.5), and back to the home rotation on return, at
@@ -92,6 +95,7 @@ struct CycleEvents {
   std::optional<Reason> abort_reason;               // given up after moving
   std::optional<Reason> fault;                      // the robot or the command guard complained
   std::int64_t clipped_samples = 0;
+  std::optional<planning::FittedMove> return_fit;  // the return's limits, when fitted to the joints
 };
 
 class CycleTask final : public Task {

@@ -4,6 +4,7 @@
 // dynamics (Newton–Euler, with the motors' inertia and friction) of the arm's robot description.
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "workcell/geometry/vector.hpp"
 #include "workcell/robot/dynamics.hpp"
@@ -22,6 +23,9 @@ struct JointLimitExcess {
   double value = 0.0;  // rad/s or N·m, signed
   double limit = 0.0;  // rad/s or N·m
 };
+
+// "joint 2 at 108.2 deg/s, over its velocity limit of 100.0 deg/s" (joints 1-based).
+std::string describe(const JointLimitExcess& excess);
 
 class JointLimitCheck {
  public:
