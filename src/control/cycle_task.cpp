@@ -35,7 +35,21 @@ CycleTask::CycleTask(const CycleConfig& config, std::unique_ptr<planning::PathMo
       streamer_(robot, config.start_position()),
       return_move_(config.return_move, timing.sample_period),
       waiting_move_(config.return_move, timing.sample_period),
-      belt_speed_(config.belt) {}
+      belt_speed_(config.belt) {
+  // Schemes 2 and 3 leave for the waiting position from rest where the robot stands.
+  if (config_.scheme != ControlScheme::home_intercept)
+    waiting_move_ = planning::PointToPoint(
+        move_limits(config_.start_position(), Vec3::Zero(), config_.waiting_position, events_.waiting_fit),
+        timing_.sample_period);
+}
+
+planning::MoveLimits CycleTask::move_limits(const Vec3& from, const Vec3& velocity, const Vec3& to,
+                                            std::optional<planning::FittedMove>& fit) const {
+  if (!config_.joint_limits) return config_.return_move;
+  fit = planning::fit_to_joint_limits(config_.return_move, timing_.sample_period, from, velocity, to,
+                                      *config_.joint_limits);
+  return fit->limits;
+}
 
 Vec3 CycleTask::rest_position() const {
   return config_.scheme == ControlScheme::wait_at_limit ? config_.waiting_position : config_.home;
@@ -58,13 +72,8 @@ void CycleTask::begin_return(double now, const Vec3& velocity) {
   phase_ = CyclePhase::ret;
   events_.return_time = now;
   events_.return_command = streamer_.desired();
-  planning::MoveLimits limits = config_.return_move;
-  if (config_.joint_limits) {
-    events_.return_fit = planning::fit_to_joint_limits(config_.return_move, timing_.sample_period, streamer_.desired(),
-                                                       velocity, rest_position(), *config_.joint_limits);
-    limits = events_.return_fit->limits;
-  }
-  return_move_ = planning::PointToPoint(limits, timing_.sample_period);
+  return_move_ = planning::PointToPoint(move_limits(streamer_.desired(), velocity, rest_position(), events_.return_fit),
+                                        timing_.sample_period);
   return_move_.start(velocity);
 }
 

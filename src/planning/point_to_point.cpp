@@ -83,15 +83,15 @@ FittedMove fit_to_joint_limits(const MoveLimits& limits, double sample_period, c
   return fit;
 }
 
-std::string describe(const FittedMove& fit) {
+std::string describe(const FittedMove& fit, std::string_view move) {
   if (!fit.at_full_scale) return "";
   const std::string full =
       fmt::format("at its full speed ({:.0f} mm/s) it reaches {} {:.2f} s into the move",
                   fit.limits.speed / fit.scale * 1e3, describe(*fit.at_full_scale), fit.at_full_scale_time);
   if (!fit.feasible)
-    return fmt::format("the return exceeds the arm's joint limits even at {:.0f} % of its speed: {}", 100 * fit.scale,
+    return fmt::format("{} exceeds the arm's joint limits even at {:.0f} % of its speed: {}", move, 100 * fit.scale,
                        full);
-  return fmt::format("the return ran at {:.0f} % of its speed limits ({:.0f} mm/s): {}", 100 * fit.scale,
+  return fmt::format("{} ran at {:.0f} % of its speed limits ({:.0f} mm/s): {}", move, 100 * fit.scale,
                      fit.limits.speed * 1e3, full);
 }
 

@@ -285,9 +285,13 @@ RunResult Recorder::finish(const PlantDetails& details, const std::optional<robo
     sum.reason = fmt::format("the cycle had not ended after max_time_s = {} s (phase: {})", s.simulation.max_time,
                              control::to_string(cycle.phase()));
   }
-  // A return slowed to the joints' limits, or over them even so: always said.
-  if (ev.return_fit && ev.return_fit->at_full_scale)
-    sum.reason += fmt::format("{}{}", sum.reason.empty() ? "" : "; ", planning::describe(*ev.return_fit));
+  // A move slowed to the joints' limits, or over them even so: always said.
+  const auto said = [&](const std::optional<planning::FittedMove>& fit, std::string_view move) {
+    if (fit && fit->at_full_scale)
+      sum.reason += fmt::format("{}{}", sum.reason.empty() ? "" : "; ", planning::describe(*fit, move));
+  };
+  said(ev.waiting_fit, "the move to the waiting position");
+  said(ev.return_fit, "the return");
   // A clipped command is a path the robot did not follow: always said.
   if (sum.clipped_samples > 0)
     sum.reason +=

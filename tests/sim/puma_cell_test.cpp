@@ -1,6 +1,7 @@
 // The thesis's cell with the PUMA 560 in the plant.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -123,6 +124,23 @@ TEST(PumaCell, JerkLimitedRunKeepsEveryJointWithinItsLimits) {
   }
 }
 
+// The largest |τ| of joint `joint` (0-based) by the arm's Newton–Euler with friction over the
+// trace's rows in `phases`; every joint's is checked against the robot file's limit on the way.
+double strongest_torque(const RunResult& run, const std::vector<std::string_view>& phases, int joint) {
+  const workcell::robot::Joints max_torque = run.scenario.plant.arm.model->max_joint_torque();
+  const auto& tr = run.trace;
+  double strongest = 0.0;
+  for (int j = 0; j < 6; ++j) {
+    const auto tau = tr.column("tau" + std::to_string(j + 1) + "_nm");
+    for (const auto& row : tr.rows)
+      if (std::find(phases.begin(), phases.end(), std::string_view(row.phase)) != phases.end()) {
+        EXPECT_LT(std::abs(row.values[tau]), max_torque[j]) << "joint " << j + 1 << " at " << row.time;
+        if (j == joint) strongest = std::max(strongest, std::abs(row.values[tau]));
+      }
+  }
+  return strongest;
+}
+
 TEST(PumaCell, AReturnTooFastForTheArmIsSlowedUntilItKeepsTheJointsLimits) {
   // 1000 mm/s and 20 m/s²: at its first sample the return would ask joint 2 for 246.3 N·m of its
   // 186.4; fitted, it runs at 45 % (451 mm/s), and the arm's torques over the return, by its
@@ -134,20 +152,23 @@ TEST(PumaCell, AReturnTooFastForTheArmIsSlowedUntilItKeepsTheJointsLimits) {
       << run.summary.reason;
   EXPECT_NE(run.summary.reason.find("joint 2 at 246.3 N·m, over its torque limit of 186.4 N·m"), std::string::npos)
       << run.summary.reason;
-  const workcell::robot::Joints max_torque = run.scenario.plant.arm.model->max_joint_torque();
-  const auto& tr = run.trace;
-  double strongest = 0.0;
-  for (int j = 0; j < 6; ++j) {
-    const auto tau = tr.column("tau" + std::to_string(j + 1) + "_nm");
-    for (const auto& row : tr.rows)
-      if (std::string_view(row.phase) == "return") {
-        EXPECT_LT(std::abs(row.values[tau]), max_torque[j]) << "joint " << j + 1 << " at " << row.time;
-        if (j == 1) strongest = std::max(strongest, std::abs(row.values[tau]));
-      }
-  }
-  EXPECT_GT(strongest, 0.3 * max_torque[1]);  // the return does load joint 2
+  EXPECT_GT(strongest_torque(run, {"return"}, 1), 0.3 * run.scenario.plant.arm.model->max_joint_torque()[1]);
   // At the scenario's own 200 mm/s and 1 m/s² the return is not touched.
   EXPECT_EQ(run_cell("thesis-cell-100").summary.reason.find("the return"), std::string::npos);
+}
+
+TEST(PumaCell, SchemeTwosMoveToTheWaitingPositionIsFittedToTheJointsToo) {
+  // Leaving home from rest on detection at 1000 mm/s and 20 m/s²: joint 1 would need 151.3 N·m of
+  // its 97.6 at the first sample; fitted, the move runs at 70 % and stays within every limit.
+  const auto run = run_cell("thesis-cell-100", {"supervisor.scheme=2", "robot.return_speed_mm_s=1000",
+                                                "robot.return_acceleration_mm_s2=20000"});
+  ASSERT_EQ(run.summary.status, "ok") << run.summary.reason;
+  EXPECT_NE(run.summary.reason.find("the move to the waiting position ran at 70 % of its speed limits"),
+            std::string::npos)
+      << run.summary.reason;
+  EXPECT_NE(run.summary.reason.find("joint 1 at 151.3 N·m, over its torque limit of 97.6 N·m"), std::string::npos)
+      << run.summary.reason;
+  EXPECT_GT(strongest_torque(run, {"acquire", "analyse"}, 0), 0.3 * 97.6);  // the move does load joint 1
 }
 
 TEST(PumaCell, AJerkLimitedInterceptionBeyondTheArmsTorqueIsRefusedBeforeItMoves) {

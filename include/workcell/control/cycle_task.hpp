@@ -46,8 +46,9 @@ struct CycleConfig {
   Vec3 waiting_position = Vec3::Zero();  // schemes 2 and 3
   Envelope envelope;
   planning::MoveLimits return_move;
-  // The arm's joint limits: every return is fitted to them (planning::fit_to_joint_limits) when it
-  // begins. None: the return keeps return_move (an arm without joints, or without the data).
+  // The arm's joint limits: every return, and the move to the waiting position, is fitted to them
+  // (planning::fit_to_joint_limits) when it begins. None: they keep return_move (an arm without
+  // joints, or without the data).
   std::shared_ptr<const planning::JointLimitCheck> joint_limits;
   BeltEstimatorConfig belt;  // how v_c[k] is measured from the encoder
   // Turn the effector to the part's orientation θ while tracking it (the thesis synchronises "with
@@ -95,7 +96,8 @@ struct CycleEvents {
   std::optional<Reason> abort_reason;               // given up after moving
   std::optional<Reason> fault;                      // the robot or the command guard complained
   std::int64_t clipped_samples = 0;
-  std::optional<planning::FittedMove> return_fit;  // the return's limits, when fitted to the joints
+  // The limits of the return and of the move to the waiting position, when fitted to the joints.
+  std::optional<planning::FittedMove> return_fit, waiting_fit;
 };
 
 class CycleTask final : public Task {
@@ -130,6 +132,10 @@ class CycleTask final : public Task {
   double turn(const std::optional<TargetOffset>& offset) const;
   // Starts the move back to rest at `velocity`, the command's (m/s), so that it does not jump.
   void begin_return(double now, const Vec3& velocity);
+  // return_move's limits for a move from `from` at `velocity` to `to`, fitted to the joint limits
+  // (recorded in `fit`) when the config has them.
+  planning::MoveLimits move_limits(const Vec3& from, const Vec3& velocity, const Vec3& to,
+                                   std::optional<planning::FittedMove>& fit) const;
   // Gives up a cycle the robot has started: back to rest from the command's last velocity, which
   // mid-interception is far from the belt's.
   void abort(const Reason& why, double now);

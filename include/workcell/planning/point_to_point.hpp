@@ -4,6 +4,7 @@
 // hand-over from synchronisation is smooth.
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "workcell/geometry/vector.hpp"
 #include "workcell/planning/joint_limits.hpp"
@@ -51,7 +52,8 @@ struct FittedMove {
 FittedMove fit_to_joint_limits(const MoveLimits& limits, double sample_period, const Vec3& from, const Vec3& velocity,
                                const Vec3& goal, const JointLimitCheck& check);
 
-// "the return ran at 62 % of its speed limits: at full speed joint 2 would reach …", for the record.
-std::string describe(const FittedMove& fit);
+// "the return ran at 62 % of its speed limits (…): at its full speed (…) it reaches joint 2 at …",
+// for the record; `move` names it. Empty when the move kept its limits.
+std::string describe(const FittedMove& fit, std::string_view move = "the return");
 
 }  // namespace workcell::planning
