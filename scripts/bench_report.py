@@ -170,7 +170,9 @@ def main(results_dir, doc, readme):
 Written by `scripts/bench` from the Google Benchmark binaries in `bench/`; do not edit by hand.
 CPU time per call (wall-clock time for the benchmarks of two threads; the DDS and wake-up figures
 are latencies); a peer is measured in the same
-process on the same input, and the ratio is its time over ours.
+process on the same input, and the ratio is its time over ours. The single-threaded benchmarks run
+pinned to CPU 0 (a virtual machine's CPUs need not run alike); the real-time threads' place
+themselves on CPU 1; vision's (OpenCV's thread pool) and DDS's are left to the scheduler.
 
 Machine: {machine(context)}.
 
