@@ -80,22 +80,36 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Convex hull, counter-clockwise in a y-up sense, starting at the least (x, y) (monotone chain).
-// The points come in order of y and, at equal y, of decreasing x: the lexicographic order of the
-// plane turned by a right angle, which leaves every turn's sense as it was.
-std::vector<Vec2> hull(const std::vector<Vec2>& p) {
-  if (p.size() < 3) return p;
-  std::vector<Vec2> h(2 * p.size());
+// The convex hull of the pixel squares' outline corners, counter-clockwise in a y-up sense,
+// starting at the least (x, y). `left` and `right` hold each level's outermost two corners (x; none
+// where left > right), level l at y = (top + l) · sy.
+//
+// Andrew's monotone chain over the corners in order of y and, at equal y, of decreasing x (the
+// lexicographic order of the plane turned by a right angle, which leaves every turn's sense as it
+// was): the first pass runs down the right side, the second back up the left. A level's inner corner
+// on either pass (its left corner going down, its right going back up) is the turn's exact sign away
+// from being dropped by the next level's corner, and drops nothing: it is left out, which halves the
+// passes and leaves the hull bit for bit what the full chain gives.
+std::vector<Vec2> hull(const std::vector<double>& left, const std::vector<double>& right, double top, double sy) {
+  std::vector<std::size_t> levels;
+  for (std::size_t l = 0; l < left.size(); ++l)
+    if (left[l] <= right[l]) levels.push_back(l);
+  if (levels.empty()) return {};
+  auto corner = [&](double x, std::size_t l) { return Vec2(x, (top + static_cast<double>(l)) * sy); };
+  std::vector<Vec2> h(2 * levels.size() + 2);
   std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k - 1);
+  auto push = [&](const Vec2& p, std::size_t bottom) {
+    while (k >= bottom + 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  };
+  const std::size_t first = levels.front();
+  const std::size_t last = levels.back();
+  for (const std::size_t l : levels) push(corner(right[l], l), 0);
+  if (left[last] < right[last]) push(corner(left[last], last), 0);
+  const std::size_t bottom = k - 1;
+  for (std::size_t i = levels.size() - 1; i-- > 0;) push(corner(left[levels[i]], levels[i]), bottom);
+  if (left[first] < right[first]) push(corner(right[first], first), bottom);
+  h.resize(k - 1);  // the last is the first again
   const auto least = std::min_element(h.begin(), h.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -103,27 +117,40 @@ std::vector<Vec2> hull(const std::vector<Vec2>& p) {
   return h;
 }
 
-// The least-area rectangle around a convex polygon has a side along one of its edges.
+// The least-area rectangle around a convex polygon has a side along one of its edges. Rotating
+// calipers: as the edge turns counter-clockwise, the corners farthest along it, farthest from it and
+// least along it only move forward, so each is found by walking on from where it was (the polygon's
+// projections rise to one extreme and fall to the other); the polygon lies on the edge's inner side,
+// so the nearest to it is one of its ends. Each extreme is the projection of one corner, the value
+// a scan of all corners would find.
 Rectangle least_area_rectangle(const std::vector<Vec2>& h) {
   Rectangle best;
   double best_area = INFINITY;
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const Vec2 e = h[(i + 1) % h.size()] - h[i];
+  const std::size_t n = h.size();
+  auto next = [n](std::size_t i) { return i + 1 == n ? 0 : i + 1; };
+  // Walks j on while the next corner projects no less (further along `dir` times `sense`).
+  auto walk = [&](std::size_t j, const Vec2& dir, double sense) {
+    for (std::size_t steps = 0; steps < n && sense * h[next(j)].dot(dir) >= sense * h[j].dot(dir); ++steps) j = next(j);
+    return j;
+  };
+  bool started = false;  // the first edge's extremes are walked to from its end, one after another
+  std::size_t far_u = 0, far_n = 0, near_u = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 e = h[next(i)] - h[i];
     if (e.norm() == 0) continue;
     const Vec2 u = e.normalized();
-    const Vec2 n(-u.y(), u.x());
-    double lo_u = INFINITY, hi_u = -INFINITY, lo_n = INFINITY, hi_n = -INFINITY;
-    for (const auto& p : h) {
-      lo_u = std::min(lo_u, p.dot(u));
-      hi_u = std::max(hi_u, p.dot(u));
-      lo_n = std::min(lo_n, p.dot(n));
-      hi_n = std::max(hi_n, p.dot(n));
-    }
+    const Vec2 normal(-u.y(), u.x());
+    far_u = walk(started ? far_u : next(i), u, 1);
+    far_n = walk(started ? far_n : far_u, normal, 1);
+    near_u = walk(started ? near_u : far_n, u, -1);
+    started = true;
+    const double lo_u = h[near_u].dot(u), hi_u = h[far_u].dot(u);
+    const double lo_n = std::min(h[i].dot(normal), h[next(i)].dot(normal)), hi_n = h[far_n].dot(normal);
     const double area = (hi_u - lo_u) * (hi_n - lo_n);
     if (area < best_area) {
       best_area = area;
       best.size_mm = Vec2(hi_u - lo_u, hi_n - lo_n);
-      best.centre_mm = u * (lo_u + hi_u) / 2 + n * (lo_n + hi_n) / 2;
+      best.centre_mm = u * (lo_u + hi_u) / 2 + normal * (lo_n + hi_n) / 2;
       best.angle_rad = wrap_angle(std::atan2(u.y(), u.x()), std::numbers::pi);
     }
   }
@@ -184,14 +211,7 @@ void Analyzer::describe(const Blob& blob, Sighting& s) const {
     }
   }
   store_row();
-  std::vector<Vec2> corners;
-  for (std::size_t l = 0; l < levels; ++l) {
-    if (!(left[l] <= right[l])) continue;
-    const double y = (blob.top.index + static_cast<double>(l)) * sy;
-    corners.emplace_back(right[l], y);
-    if (left[l] < right[l]) corners.emplace_back(left[l], y);
-  }
-  s.circumscribing = least_area_rectangle(hull(corners));
+  s.circumscribing = least_area_rectangle(hull(left, right, blob.top.index, sy));
 }
 
 void Analyzer::identify(const Blob& blob, Sighting& s) {
