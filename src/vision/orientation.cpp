@@ -12,6 +12,15 @@
 #include <optional>
 #include <stdexcept>
 
+// The fit's loops are built twice, for the baseline x86-64 and for AVX2, and the loader picks the
+// one the CPU runs: the same two-lane code, whose three-operand VEX encoding spares the register
+// copies of SSE2's two-operand forms. AVX2 brings no fused multiply-add, so both give the same bits.
+#if defined(__x86_64__)
+#define FIT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define FIT_CLONES
+#endif
+
 namespace workcell::vision {
 
 double wrap_angle(double theta_rad, double period_rad) {
@@ -400,8 +409,8 @@ class Fitter {
     Vec2 t;
     double period;
   };
-  std::optional<Tally> refine(double& theta, Vec2& t, std::size_t stride, bool widen,
-                              const std::optional<Found>& found = std::nullopt) const {
+  FIT_CLONES std::optional<Tally> refine(double& theta, Vec2& t, std::size_t stride, bool widen,
+                                         const std::optional<Found>& found = std::nullopt) const {
     for (int it = 0; it < options_.refine_iterations; ++it) {
       const double clip = widen && it < 3 ? 2 * options_.clip : options_.clip;
       // The normal equations' upper triangle and right side, summed lane by lane (in registers):
@@ -472,8 +481,8 @@ class Fitter {
 
 }  // namespace
 
-PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, const Vec2& start_mm, double axis_rad,
-                 double magnification, const Vec2& mm_per_px, const FitOptions& options) {
+FIT_CLONES PoseFit fit_pose(const ContourModel& model, std::span<const FitSample> samples, const Vec2& start_mm,
+                            double axis_rad, double magnification, const Vec2& mm_per_px, const FitOptions& options) {
   PoseFit out;
   out.position_mm = start_mm;
   out.score = INFINITY;
