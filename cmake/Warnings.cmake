@@ -2,9 +2,6 @@
 add_library(workcell_options INTERFACE)
 target_compile_options(workcell_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
-# No code reads errno after a math function: without it, sqrt is one instruction instead of one
-# and a test for the negative argument, and the fit's two lanes share one (results are the same).
-target_compile_options(workcell_options INTERFACE -fno-math-errno)
 if(WORKCELL_WERROR)
   target_compile_options(workcell_options INTERFACE -Werror)
 endif()
