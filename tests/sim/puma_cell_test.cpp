@@ -168,7 +168,9 @@ TEST(PumaCell, SchemeTwosMoveToTheWaitingPositionIsFittedToTheJointsToo) {
       << run.summary.reason;
   EXPECT_NE(run.summary.reason.find("joint 1 at 151.3 N·m, over its torque limit of 97.6 N·m"), std::string::npos)
       << run.summary.reason;
-  EXPECT_GT(strongest_torque(run, {"acquire", "analyse"}, 0), 0.3 * 97.6);  // the move does load joint 1
+  // The move does load joint 1.
+  EXPECT_GT(strongest_torque(run, {"acquire", "analyse"}, 0),
+            0.3 * run.scenario.plant.arm.model->max_joint_torque()[0]);
 }
 
 TEST(PumaCell, AJerkLimitedInterceptionBeyondTheArmsTorqueIsRefusedBeforeItMoves) {
